@@ -1,5 +1,6 @@
-# Layers, bottom up (see DESIGN.md): feel, plant -> config (YAML) -> sim.
+# Layers, bottom up (see DESIGN.md): feel, plant -> config (YAML), control -> sim.
 add_subdirectory(feel)
+add_subdirectory(control)
 add_subdirectory(plant)
 add_subdirectory(config)
 add_subdirectory(sim)

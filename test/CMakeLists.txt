@@ -1,5 +1,6 @@
 include(GoogleTest)
 add_subdirectory(feel)
+add_subdirectory(control)
 add_subdirectory(plant)
 add_subdirectory(sim)
 add_subdirectory(tools)

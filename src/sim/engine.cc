@@ -1,78 +1,10 @@
 #include "steerfeel/sim/engine.h"
 
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <stdexcept>
+#include <string>
 
 namespace steerfeel::sim {
-
-const std::array<std::string, kColumnCount>& ColumnNames() {
-  static const std::array<std::string, kColumnCount> names = [] {
-    std::array<std::string, kColumnCount> n;
-    n[kTime] = "time_s";
-    n[kSpeed] = "speed_mps";
-    n[kWheelAngle] = "wheel_angle_rad";
-    n[kWheelRate] = "wheel_rate_rads";
-    n[kPinionRef] = "pinion_ref_rad";
-    n[kPinionAngle] = "pinion_angle_rad";
-    n[kRoadWheelAngle] = "road_wheel_angle_rad";
-    n[kDriverTorque] = "driver_torque_Nm";
-    n[kRefTorque] = "ref_torque_Nm";
-    n[kActuatorTorque] = "actuator_torque_Nm";
-    n[kCoggingTorque] = "cogging_torque_Nm";
-    n[kYawRate] = "yaw_rate_rads";
-    n[kLatAccel] = "lat_accel_mps2";
-    n[kRackLoad] = "rack_load_Nm";
-    for (std::size_t i = 0; i < feel::kFeatureCount; ++i) {
-      n[kFeelFirst + i] = "feel_" + std::string(feel::kFeatureNames[i]) + "_Nm";
-    }
-    n[kEstimatedTorque] = "estimated_torque_Nm";
-    n[kCurveTorque] = "curve_torque_Nm";
-    n[kEncoderRate] = "encoder_rate_rads";
-    n[kPinionRate] = "pinion_rate_rads";
-    n[kSideslip] = "sideslip_rad";
-    n[kSlipFront] = "slip_front_rad";
-    n[kX] = "x_m";
-    n[kY] = "y_m";
-    n[kHeading] = "heading_rad";
-    n[kAligningTorque] = "aligning_torque_Nm";
-    n[kZeroTorqueShift] = "zero_torque_shift_rad";
-    n[kStationaryCentre] = "stationary_centre_rad";
-    n[kFeelStatus] = "feel_status";
-    n[kDriverPhase] = "driver_phase";
-    return n;
-  }();
-  return names;
-}
-
-int ColumnIndex(std::string_view name) {
-  const auto& n = ColumnNames();
-  for (std::size_t i = 0; i < n.size(); ++i) {
-    if (n[i] == name) return static_cast<int>(i);
-  }
-  return -1;
-}
-
-void Recording::WriteCsv(const std::string& path) const {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot write");
-  const auto& names = ColumnNames();
-  for (std::size_t c = 0; c < kColumnCount; ++c) f << (c ? "," : "") << names[c];
-  f << '\n';
-  char buf[40];
-  for (std::size_t r = 0; r < rows(); ++r) {
-    for (std::size_t c = 0; c < kColumnCount; ++c) {
-      // %.10g keeps sub-mN·m and sub-mrad detail; same bits in, same text out.
-      std::snprintf(buf, sizeof buf, "%.10g", at(r, c));
-      if (c) f << ',';
-      f << buf;
-    }
-    f << '\n';
-  }
-  if (!f) throw std::runtime_error(path + ": write failed");
-}
-
 namespace {
 
 plant::Driver BuildDriver(const Scenario& sc) {
@@ -81,30 +13,79 @@ plant::Driver BuildDriver(const Scenario& sc) {
   return plant::Driver(std::move(entries));
 }
 
-}  // namespace
-
-Simulation::Simulation(const Scenario& scenario)
-    : sc_(scenario),
-      feel_(scenario.feel),
-      curve_(scenario.feel),
-      rig_(scenario.rig, scenario.seed),
-      vehicle_(scenario.vehicle),
-      driver_(BuildDriver(scenario)) {
-  steps_total_ = static_cast<std::int64_t>(std::llround(sc_.duration_s / sc_.dt_s));
-  rig_.Reset(sc_.initial_wheel_angle_rad, rig_.PinionReferenceFor(sc_.initial_wheel_angle_rad));
-  vehicle_.Reset(rig_.PinionReferenceFor(sc_.initial_wheel_angle_rad) /
-                 sc_.vehicle.steering_gear_ratio);
-  rec_.Reserve(static_cast<std::size_t>(steps_total_ / sc_.record_every + 2));
+control::ControllerParams ControllerParamsOf(const Scenario& sc) {
+  control::ControllerParams p;
+  p.feel = sc.feel;
+  p.steering_ratio = sc.rig.steering_ratio;
+  return p;
 }
 
-void Simulation::Step() {
-  if (Done()) return;
-  const double dt = sc_.dt_s;
-  const double t = step_ * dt;
+// `value` as a whole multiple of `unit`, or -1 if it is not one (to 1e-9 relative).
+long long WholeMultiple(double value, double unit) {
+  const double n = value / unit;
+  const double r = std::round(n);
+  if (!(r >= 0) || std::abs(n - r) > 1e-9 * std::max(1.0, r)) return -1;
+  return static_cast<long long>(r);
+}
+
+bool AllFinite(const plant::RigOutput& r, const plant::VehicleOutput& v) {
+  const double xs[] = {r.wheel_angle_rad, r.wheel_rate_rads, r.encoder_angle_rad,
+                       r.encoder_rate_rads, r.actuator_torque_Nm, r.estimated_torque_Nm,
+                       r.pinion_angle_rad, r.pinion_rate_rads, v.speed_mps, v.lat_accel_mps2,
+                       v.yaw_rate_rads, v.x_m, v.y_m, v.heading_rad, v.rack_load_Nm,
+                       v.aligning_torque_Nm};
+  for (double x : xs) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::unique_ptr<plant::VehicleModel> MakeVehicle(const Scenario& sc) {
+  if (sc.vehicle_model == "single_track") {
+    return std::make_unique<plant::SingleTrackVehicleModel>(sc.vehicle);
+  }
+  throw std::invalid_argument("vehicle.model = '" + sc.vehicle_model +
+                              "': unknown model (known: single_track)");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Plant side.
+
+PlantSide::PlantSide(const Scenario& sc)
+    : sc_(sc), rig_(sc.rig, sc.seed), vehicle_(MakeVehicle(sc)), driver_(BuildDriver(sc)) {
+  const double pinion0 = rig_.PinionReferenceFor(sc.initial_wheel_angle_rad);
+  rig_.Reset(sc.initial_wheel_angle_rad, pinion0);
+  vehicle_->Reset(pinion0 / vehicle_->steering_gear_ratio());
+}
+
+control::SensorFrame PlantSide::Sense(double t_s, std::uint64_t sequence) const {
   const plant::RigOutput& rig = rig_.output();
-  const plant::VehicleOutput& veh = vehicle_.output();
+  control::SensorFrame f;
+  f.time_s = t_s;
+  f.sequence = sequence;
+  f.encoder_angle_rad = rig.encoder_angle_rad;
+  f.encoder_rate_rads = rig.encoder_rate_rads;
+  f.estimated_torque_Nm = rig.estimated_torque_Nm;
+  f.pinion_angle_rad = rig.pinion_angle_rad;
+  f.pinion_rate_rads = rig.pinion_rate_rads;
+  f.vehicle_speed_mps = sc_.speed_mps(t_s);
+  f.zero_torque_shift_rad = sc_.zero_torque_shift_rad(t_s);
+  return f;
+}
+
+control::ActuatorCommand PlantSide::InitialCommand() const {
+  control::ActuatorCommand c;
+  c.torque_ref_Nm = 0.0;
+  c.pinion_reference_rad = rig_.output().pinion_angle_rad;
+  return c;
+}
+
+void PlantSide::Step(const control::ActuatorCommand& cmd, double t, double dt) {
+  const plant::RigOutput& rig = rig_.output();
+  const plant::VehicleOutput& veh = vehicle_->output();
   const double speed = sc_.speed_mps(t);
-  const double ratio = sc_.rig.steering_ratio;
 
   // Driver: senses the wheel and the car as they are at the start of the tick.
   plant::DriverObservation obs;
@@ -115,62 +96,142 @@ void Simulation::Step() {
   obs.y_m = veh.y_m;
   obs.heading_rad = veh.heading_rad;
   obs.speed_mps = speed;
-  obs.steering_ratio = ratio;
-  obs.steering_gear_ratio = sc_.vehicle.steering_gear_ratio;
+  obs.steering_ratio = sc_.rig.steering_ratio;
+  obs.steering_gear_ratio = vehicle_->steering_gear_ratio();
   driver_out_ = driver_.step(obs, dt);
 
-  // Generator: what the ECU measures — encoder angle and speed, rack pinion, vehicle speed.
-  feel::FeelInput fin;
-  fin.pinion_angle_rad = rig.encoder_angle_rad / ratio;
-  fin.pinion_rate_rads = rig.encoder_rate_rads / ratio;
-  fin.rack_pinion_angle_rad = rig.pinion_angle_rad;
-  fin.vehicle_speed_mps = speed;
-  fin.zero_torque_shift_rad = sc_.zero_torque_shift_rad(t);
-  feel_out_ = feel_.step(fin, dt);
-  if (feel_out_.status & (feel::kStatusInvalidInput | feel::kStatusInvalidDt |
-                          feel::kStatusInternalFault)) {
-    feel_fault_seen_ = true;
-  }
-
-  // Plant.
   plant::RigInput rin;
   rin.driver_torque_Nm = driver_out_.hand_torque_Nm;
-  rin.ref_torque_Nm = feel_out_.torque_Nm;
-  rin.pinion_reference_rad = rig_.PinionReferenceFor(rig.encoder_angle_rad);
+  rin.ref_torque_Nm = cmd.torque_ref_Nm;
+  rin.pinion_reference_rad = cmd.pinion_reference_rad;
   rin.rack_load_Nm = veh.rack_load_Nm;
-  rig_.Step(rin, dt);
+  const plant::RigOutput& r = rig_.Step(rin, dt);
   plant::VehicleInput vin;
-  vin.pinion_angle_rad = rig_.output().pinion_angle_rad;
+  vin.pinion_angle_rad = r.pinion_angle_rad;
   vin.speed_mps = speed;
-  vehicle_.Step(vin, dt);
+  const plant::VehicleOutput& v = vehicle_->Step(vin, dt);
 
-  ++step_;
-  if (step_ % sc_.record_every == 0 || step_ == 1) Record(t + dt, rin.driver_torque_Nm, rin);
+  std::uint32_t h = 0;
+  if (r.faults) h |= kHealthRigInputFault;
+  if (r.actuator_limited) h |= kHealthFfbSaturated;
+  if (r.rack_blocked || r.rack_at_obstacle || r.rack_at_end_stop) h |= kHealthRackBlocked;
+  if (v.status & plant::kVehicleNonFiniteInput) h |= kHealthVehicleInputFault;
+  if (v.status & plant::kVehicleSubstepLimit) h |= kHealthVehicleSubstepLimit;
+  if (!AllFinite(r, v)) h |= kHealthPlantNonFinite;
+  health_ = h;
 }
 
-void Simulation::Record(double t, double driver_torque, const plant::RigInput& rin) {
-  const plant::RigOutput& rig = rig_.output();
-  const plant::VehicleOutput& veh = vehicle_.output();
-  double* row = rec_.AppendRow();
-  row[kTime] = t;
+// ---------------------------------------------------------------------------------------------
+// The loop.
+
+Simulation::Simulation(const Scenario& scenario, const Options& options)
+    : sc_(scenario),
+      plant_(sc_),
+      controller_(ControllerParamsOf(scenario)),
+      curve_(scenario.feel),
+      record_in_memory_(options.record_in_memory) {
+  steps_total_ = static_cast<std::int64_t>(std::llround(sc_.duration_s / sc_.dt_s));
+  const double period = sc_.controller_period();
+  const long long m = WholeMultiple(period, sc_.dt_s);
+  if (m < 1) {
+    throw std::invalid_argument("controller_period_s = " + std::to_string(period) +
+                                ": must be a whole multiple (>= 1) of dt_s = " +
+                                std::to_string(sc_.dt_s));
+  }
+  ticks_per_period_ = static_cast<int>(m);
+  const long long n = WholeMultiple(sc_.link_delay_s, period);
+  if (n < 0 || n > 100000) {
+    throw std::invalid_argument("link.delay_s = " + std::to_string(sc_.link_delay_s) +
+                                ": must be a whole number (0..100000) of controller periods of " +
+                                std::to_string(period) + " s");
+  }
+  delay_periods_ = static_cast<int>(n);
+  if (options.link) {
+    link_ = options.link;
+  } else {
+    own_link_ = std::make_unique<InProcessLink>(delay_periods_);
+    link_ = own_link_.get();
+  }
+  pacer_ = options.pacer ? options.pacer : &fast_pacer_;
+  held_ = plant_.InitialCommand();
+  if (record_in_memory_) rec_.Reserve(static_cast<std::size_t>(rows_total()));
+}
+
+std::int64_t Simulation::rows_total() const {
+  // The first tick is always recorded, then every record_every-th.
+  const std::int64_t every = sc_.record_every;
+  return steps_total_ == 0 ? 0 : steps_total_ / every + (every > 1 ? 1 : 0);
+}
+
+void Simulation::ControllerTick(double t) {
+  const std::int64_t j = step_ / ticks_per_period_;
+  std::uint32_t h = 0;
+  if (pacer_->WaitForTick(j)) h |= kHealthPacerOverrun;
+
+  // Plant side: sample and send.
+  link_->SendFrame(plant_.Sense(t, ++frames_sent_));
+
+  // Controller side: answer what arrives.
+  if (const auto frame = link_->ReceiveFrame()) {
+    frame_seen_ = true;
+    const control::ActuatorCommand cmd = controller_.Step(*frame, sc_.controller_period());
+    if (cmd.status & control::kCommandFeelFault) h |= kHealthFeelFault;
+    if (cmd.status & control::kCommandFeelLimited) h |= kHealthFeelLimited;
+    if (cmd.status & control::kCommandStaleFrame) h |= kHealthLinkStale;
+    link_->SendCommand(cmd);
+  } else if (frame_seen_) {
+    h |= kHealthLinkMissing;
+  }
+
+  // Plant side: take the command that arrives now; hold the last one otherwise.
+  if (const auto cmd = link_->ReceiveCommand()) {
+    command_seen_ = true;
+    if (cmd->sequence <= last_command_sequence_) h |= kHealthLinkStale;
+    last_command_sequence_ = std::max(last_command_sequence_, cmd->sequence);
+    // With N periods each way, the command due now answers frame (sent - 2N).
+    const std::uint64_t expected = frames_sent_ - 2 * static_cast<std::uint64_t>(delay_periods_);
+    if (cmd->answers_sequence < expected) h |= kHealthLinkLate;
+    held_ = *cmd;
+  } else if (command_seen_) {
+    h |= kHealthLinkMissing;
+  }
+  if (!command_seen_) h |= kHealthLinkStartup;
+  tick_health_ = h;
+}
+
+void Simulation::Step() {
+  if (Done()) return;
+  const double dt = sc_.dt_s;
+  const double t = step_ * dt;
+  if (step_ % ticks_per_period_ == 0) ControllerTick(t);
+  plant_.Step(held_, t, dt);
+  const std::uint32_t word = health_.Tick(tick_health_ | plant_.health());
+  ++step_;
+  if (step_ % sc_.record_every == 0 || step_ == 1) Record(t, word);
+}
+
+void Simulation::Record(double t, std::uint32_t health_word) {
+  if (!record_in_memory_ && sinks_.empty()) return;
+  const plant::RigOutput& rig = plant_.rig();
+  const plant::VehicleOutput& veh = plant_.vehicle();
+  const feel::FeelOutput& fo = controller_.feel_output();
+  double row[kColumnCount];
+  row[kTime] = t + sc_.dt_s;
   row[kSpeed] = veh.speed_mps;
   row[kWheelAngle] = rig.wheel_angle_rad;
   row[kWheelRate] = rig.wheel_rate_rads;
-  row[kPinionRef] = rin.pinion_reference_rad;
+  row[kPinionRef] = held_.pinion_reference_rad;
   row[kPinionAngle] = rig.pinion_angle_rad;
   row[kRoadWheelAngle] = veh.road_wheel_angle_rad;
-  row[kDriverTorque] = driver_torque;
-  row[kRefTorque] = feel_out_.torque_Nm;
+  row[kDriverTorque] = plant_.driver().hand_torque_Nm;
+  row[kRefTorque] = held_.torque_ref_Nm;
   row[kActuatorTorque] = rig.actuator_torque_Nm;
   row[kCoggingTorque] = rig.cogging_torque_Nm;
   row[kYawRate] = veh.yaw_rate_rads;
   row[kLatAccel] = veh.lat_accel_mps2;
   row[kRackLoad] = veh.rack_load_Nm;
-  for (std::size_t i = 0; i < feel::kFeatureCount; ++i) {
-    row[kFeelFirst + i] = feel_out_.contribution_Nm[i];
-  }
+  for (std::size_t i = 0; i < feel::kFeatureCount; ++i) row[kFeelFirst + i] = fo.contribution_Nm[i];
   row[kEstimatedTorque] = rig.estimated_torque_Nm;
-  row[kCurveTorque] = 0.0;  // filled by FillCurveColumn() after the run
   row[kEncoderRate] = rig.encoder_rate_rads;
   row[kPinionRate] = rig.pinion_rate_rads;
   row[kSideslip] = veh.sideslip_rad;
@@ -180,22 +241,21 @@ void Simulation::Record(double t, double driver_torque, const plant::RigInput& r
   row[kHeading] = veh.heading_rad;
   row[kAligningTorque] = veh.aligning_torque_Nm;
   row[kZeroTorqueShift] = sc_.zero_torque_shift_rad(t);
-  row[kStationaryCentre] = feel_out_.stationary_centre_rad;
-  row[kFeelStatus] = static_cast<double>(feel_out_.status);
-  row[kDriverPhase] = static_cast<double>(driver_out_.phase_index);
-}
+  row[kStationaryCentre] = fo.stationary_centre_rad;
+  row[kFeelStatus] = static_cast<double>(fo.status);
+  row[kDriverPhase] = static_cast<double>(plant_.driver().phase_index);
+  row[kHealth] = static_cast<double>(health_word);
+  // The generator's own static curve at this row's pinion reference and speed, rate 0: one
+  // step of a fresh model (a diagnostic column, outside the closed loop).
+  curve_.reset();
+  feel::FeelInput cin;
+  cin.pinion_angle_rad = cin.rack_pinion_angle_rad = row[kPinionRef];
+  cin.vehicle_speed_mps = row[kSpeed];
+  cin.zero_torque_shift_rad = row[kZeroTorqueShift];
+  row[kCurveTorque] = curve_.step(cin, sc_.dt_s).torque_request_Nm;
 
-void Simulation::FillCurveColumn() {
-  // The generator's own static curve at each row's pinion reference and speed, rate 0: one
-  // step of a fresh model per row (post-processing, not part of the closed loop).
-  for (std::size_t r = 0; r < rec_.rows(); ++r) {
-    curve_.reset();
-    feel::FeelInput cin;
-    cin.pinion_angle_rad = cin.rack_pinion_angle_rad = rec_.at(r, kPinionRef);
-    cin.vehicle_speed_mps = rec_.at(r, kSpeed);
-    cin.zero_torque_shift_rad = rec_.at(r, kZeroTorqueShift);
-    rec_.set(r, kCurveTorque, curve_.step(cin, sc_.dt_s).torque_request_Nm);
-  }
+  if (record_in_memory_) rec_.Write(row);
+  for (RecordSink* s : sinks_) s->Write(row);
 }
 
 }  // namespace steerfeel::sim

@@ -4,11 +4,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <set>
 #include <sstream>
 
 #include "steerfeel/feel/curve.h"
 #include "steerfeel/sim/engine.h"
+#include "steerfeel/sim/health.h"
+#include "steerfeel/sim/record.h"
 
 namespace steerfeel::sim {
 namespace {
@@ -101,6 +104,12 @@ std::string SummaryJson(const Scenario& sc, const RunResult& r) {
     << JsonNumber(r.wall_time_s > 0 ? r.duration_s / r.wall_time_s : 0.0) << ",\n";
   j << "  \"passed\": " << (r.passed ? "true" : "false") << ",\n";
   j << "  \"feel_fault\": " << (r.feel_fault ? "true" : "false") << ",\n";
+  if (!r.fault.empty()) j << "  \"fault\": " << JsonString(r.fault) << ",\n";
+  j << "  \"health\": {";
+  for (std::size_t i = 0; i < r.health_counts.size(); ++i) {
+    j << (i ? ", " : "") << JsonString(r.health_counts[i].first) << ": " << r.health_counts[i].second;
+  }
+  j << "},\n";
   if (!r.error.empty()) j << "  \"error\": " << JsonString(r.error) << ",\n";
   j << "  \"features\": " << JsonString(sc.feel.features.ToString()) << ",\n";
   j << "  \"expectations\": [";
@@ -138,6 +147,12 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
   try {
     const double t0 = opt.wall_clock ? opt.wall_clock() : 0.0;
     Simulation sim(sc);
+    std::unique_ptr<CsvSink> csv;
+    if (opt.write_files) {
+      std::filesystem::create_directories(r.out_dir);
+      csv = std::make_unique<CsvSink>(r.out_dir + "/run.csv");
+      sim.AddSink(csv.get());
+    }
     const std::int64_t every = std::max<std::int64_t>(1, sim.steps_total() / 100);
     while (!sim.Done()) {
       sim.Step();
@@ -145,20 +160,29 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
         opt.progress(static_cast<double>(sim.steps_done()) / sim.steps_total());
       }
     }
+    if (csv) csv->Close();
     r.wall_time_s = opt.wall_clock ? opt.wall_clock() - t0 : 0.0;
-    sim.FillCurveColumn();
     r.steps = sim.steps_done();
     r.feel_fault = sim.feel_fault_seen();
+    const HealthMonitor& health = sim.health();
+    for (std::size_t i = 0; i < kHealthBits.size(); ++i) {
+      r.health_counts.emplace_back(std::string(kHealthBits[i].name), health.count(i));
+    }
+    if (health.faulted()) {
+      std::string bits;
+      for (const auto& b : kHealthBits) {
+        if (health.first_fault_bits() & b.bit) bits += (bits.empty() ? "" : ", ") + std::string(b.name);
+      }
+      r.fault = "fault at t = " + std::to_string(health.first_fault_tick() * sc.dt_s) + " s: " + bits;
+    }
     const Recording& rec = sim.recording();
-    r.passed = !r.feel_fault;
+    r.passed = !health.faulted();
     for (const auto& e : sc.expect) {
       r.expectations.push_back(Check(rec, e));
       r.passed = r.passed && r.expectations.back().passed;
     }
     r.metrics = StandardMetrics(rec);
     if (opt.write_files) {
-      std::filesystem::create_directories(r.out_dir);
-      rec.WriteCsv(r.out_dir + "/run.csv");
       WriteCurveCsv(sc, rec, r.out_dir + "/curve.csv");
     }
   } catch (const std::exception& e) {

@@ -32,6 +32,19 @@ std::string Resolve(const std::string& base_file, const std::string& path) {
   return (std::filesystem::path(base_file).parent_path() / p).lexically_normal().string();
 }
 
+// `value` is a whole multiple (0, 1, 2, ...) of `unit`, to 1e-9 relative.
+bool IsWholeMultiple(double value, double unit) {
+  const double n = value / unit;
+  const double r = std::round(n);
+  return std::isfinite(n) && r >= 0 && std::abs(n - r) <= 1e-9 * std::max(1.0, r);
+}
+
+std::string Text(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
 // Reads [[t_s, value], ...] with increasing times.
 Profile ReadProfile(MapReader& r, const std::string& key, double scale) {
   const YAML::Node n = r.Child(key);
@@ -297,9 +310,32 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
   s.seed = static_cast<std::uint64_t>(seed);
   r.Read("record_every", s.record_every);
   if (s.record_every < 1) r.Fail("record_every", r.Child("record_every"), "must be >= 1");
+  if (r.Has("controller_period_s")) {
+    r.Read("controller_period_s", s.controller_period_s);
+    if (!(s.controller_period_s > 0 && s.controller_period_s <= 1.0) ||
+        !IsWholeMultiple(s.controller_period_s, s.dt_s)) {
+      r.Fail("controller_period_s", r.Child("controller_period_s"),
+             "must be a whole multiple of dt_s (" + Text(s.dt_s) + " s), at most 1 s");
+    }
+  }
+  if (r.Has("link")) {
+    MapReader l = r.Sub("link");
+    l.Read("delay_s", s.link_delay_s);
+    if (!(s.link_delay_s >= 0 && s.link_delay_s <= 10.0) ||
+        !IsWholeMultiple(s.link_delay_s, s.controller_period())) {
+      l.Fail("delay_s", l.Child("delay_s"),
+             "must be a whole number of controller periods (" + Text(s.controller_period()) +
+                 " s), from 0 to 10 s");
+    }
+    l.Finish();
+  }
 
   {  // vehicle
     MapReader v = r.Sub("vehicle");
+    v.Read("model", s.vehicle_model);
+    if (s.vehicle_model != "single_track") {
+      v.Fail("model", v.Child("model"), "unknown vehicle model (known: single_track)");
+    }
     std::string params;
     v.Read("params", params);
     if (!params.empty()) s.vehicle = config::LoadVehicleParams(Resolve(file, params));

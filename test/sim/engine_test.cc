@@ -5,12 +5,15 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "common/temp_file.h"
 
+#include "steerfeel/config/yaml_util.h"
+#include "steerfeel/plant/vehicle.h"
 #include "steerfeel/sim/runner.h"
 #include "steerfeel/sim/scenario.h"
 
@@ -34,7 +37,6 @@ Scenario WeaveScenario() {
 Recording RunToEnd(const Scenario& s) {
   Simulation sim(s);
   while (!sim.Done()) sim.Step();
-  sim.FillCurveColumn();
   return sim.recording();
 }
 
@@ -116,6 +118,177 @@ TEST(Engine, ACurbStopsTheRackAndTheGeneratorFeelsIt) {
   EXPECT_GT(max_obstacle, 1.0);
   // The obstacle's end-stop profile reaches y_max = 8 N·m within its 0.5 rad width.
   EXPECT_GT(max_ref, 7.9);
+}
+
+// The wiring of one tick written out with direct calls, as the engine did before it was
+// composed of plant side, link and controller: the reference the composed engine must equal.
+struct DirectLoop {
+  explicit DirectLoop(const Scenario& s)
+      : sc(s), feel(s.feel), rig(s.rig, s.seed), vehicle(s.vehicle), driver([&] {
+          std::vector<plant::Driver::Entry> e;
+          for (const auto& spec : s.driver) e.push_back({spec.make(), spec.start_s});
+          return plant::Driver(std::move(e));
+        }()) {
+    rig.Reset(s.initial_wheel_angle_rad, s.initial_wheel_angle_rad / s.rig.steering_ratio);
+    vehicle.Reset(s.initial_wheel_angle_rad / s.rig.steering_ratio / s.vehicle.steering_gear_ratio);
+  }
+  void Step(int k) {
+    const double dt = sc.dt_s, t = k * dt, speed = sc.speed_mps(t);
+    const plant::RigOutput r = rig.output();
+    const plant::VehicleOutput v = vehicle.output();
+    plant::DriverObservation obs;
+    obs.t_s = t;
+    obs.wheel_angle_rad = r.wheel_angle_rad;
+    obs.wheel_rate_rads = r.wheel_rate_rads;
+    obs.x_m = v.x_m;
+    obs.y_m = v.y_m;
+    obs.heading_rad = v.heading_rad;
+    obs.speed_mps = speed;
+    obs.steering_ratio = sc.rig.steering_ratio;
+    obs.steering_gear_ratio = sc.vehicle.steering_gear_ratio;
+    const plant::DriverOutput d = driver.step(obs, dt);
+    feel::FeelInput fin;
+    fin.pinion_angle_rad = r.encoder_angle_rad / sc.rig.steering_ratio;
+    fin.pinion_rate_rads = r.encoder_rate_rads / sc.rig.steering_ratio;
+    fin.rack_pinion_angle_rad = r.pinion_angle_rad;
+    fin.vehicle_speed_mps = speed;
+    fin.zero_torque_shift_rad = sc.zero_torque_shift_rad(t);
+    tau = feel.step(fin, dt).torque_Nm;
+    plant::RigInput rin;
+    rin.driver_torque_Nm = d.hand_torque_Nm;
+    rin.ref_torque_Nm = tau;
+    rin.pinion_reference_rad = r.encoder_angle_rad / sc.rig.steering_ratio;
+    rin.rack_load_Nm = v.rack_load_Nm;
+    rig.Step(rin, dt);
+    plant::VehicleInput vin;
+    vin.pinion_angle_rad = rig.output().pinion_angle_rad;
+    vin.speed_mps = speed;
+    vehicle.Step(vin, dt);
+  }
+  const Scenario& sc;
+  feel::FeelModel feel;
+  plant::Rig rig;
+  plant::SingleTrackVehicle vehicle;
+  plant::Driver driver;
+  double tau = 0.0;
+};
+
+TEST(Engine, InProcessLinkAtZeroDelayEqualsTheDirectWiring) {
+  const Scenario s = WeaveScenario();
+  Simulation sim(s);
+  DirectLoop direct(s);
+  for (int k = 0; !sim.Done(); ++k) {
+    sim.Step();
+    direct.Step(k);
+    const Recording& rec = sim.recording();
+    const std::size_t r = rec.rows() - 1;
+    ASSERT_EQ(rec.at(r, kRefTorque), direct.tau) << "tick " << k;
+    ASSERT_EQ(rec.at(r, kWheelAngle), direct.rig.output().wheel_angle_rad) << "tick " << k;
+    ASSERT_EQ(rec.at(r, kPinionAngle), direct.rig.output().pinion_angle_rad) << "tick " << k;
+    ASSERT_EQ(rec.at(r, kYawRate), direct.vehicle.output().yaw_rate_rads) << "tick " << k;
+    ASSERT_EQ(rec.at(r, kEstimatedTorque), direct.rig.output().estimated_torque_Nm) << "tick " << k;
+  }
+  EXPECT_EQ(sim.health().latched_faults(), 0u);
+}
+
+Scenario ReleasedWheel(const std::string& extra) {
+  // The wheel released at 1 rad at 60 km/h: the generator's base torque acts from the first
+  // tick, so its first non-zero tau_ref shows when the loop first closes.
+  return LoadScenario(Write("released.yaml", "duration_s: 0.2\n" + extra +
+                                                 "vehicle: {speed_kmh: 60}\n"
+                                                 "rig: {initial_wheel_angle_rad: 1.0}\n"
+                                                 "driver: [{type: hands_off}]\n"));
+}
+
+int TicksBeforeFirstTorque(const Recording& rec) {
+  int n = 0;
+  while (n < static_cast<int>(rec.rows()) && rec.at(static_cast<std::size_t>(n), kRefTorque) == 0.0) ++n;
+  return n;
+}
+
+TEST(Engine, ALinkDelayOfNPeriodsEachWayHoldsTheInitialCommandFor2NTicks) {
+  // No delay: the command of tick 0 acts in tick 0. 3 ms each way at 1 kHz: N = 3, the first
+  // command arrives in tick 2N = 6; until then the plant holds zero torque and the health word
+  // says the link is filling (a status, not a fault).
+  const Recording direct = RunToEnd(ReleasedWheel(""));
+  EXPECT_EQ(TicksBeforeFirstTorque(direct), 0);
+  Simulation sim(ReleasedWheel("link: {delay_s: 0.003}\n"));
+  while (!sim.Done()) sim.Step();
+  EXPECT_EQ(sim.link_delay_periods(), 3);
+  EXPECT_EQ(TicksBeforeFirstTorque(sim.recording()), 6);
+  EXPECT_EQ(sim.health().CountOf(kHealthLinkStartup), 6);
+  EXPECT_FALSE(sim.health().faulted());
+  EXPECT_EQ(static_cast<std::uint32_t>(sim.recording().at(5, kHealth)) & kHealthLinkStartup,
+            kHealthLinkStartup);
+  EXPECT_EQ(static_cast<std::uint32_t>(sim.recording().at(6, kHealth)) & kHealthLinkStartup, 0u);
+}
+
+TEST(Engine, ASlowerControllerHoldsItsCommandBetweenItsTicks) {
+  // Controller at 200 Hz, plant at 1 kHz: tau_ref may change only at ticks 0, 5, 10, ...
+  Simulation sim(ReleasedWheel("controller_period_s: 0.005\n"));
+  while (!sim.Done()) sim.Step();
+  EXPECT_EQ(sim.ticks_per_controller_period(), 5);
+  const Recording& rec = sim.recording();
+  int changes = 0;
+  for (std::size_t r = 1; r < rec.rows(); ++r) {
+    if (rec.at(r, kRefTorque) != rec.at(r - 1, kRefTorque)) {
+      ++changes;
+      EXPECT_EQ(r % 5, 0u) << "tau_ref changed in tick " << r;
+    }
+  }
+  EXPECT_GT(changes, 10);  // it did change (the wheel moves)
+}
+
+TEST(Engine, ControllerPeriodAndDelayMustFitThePlantStep) {
+  EXPECT_THROW(ReleasedWheel("controller_period_s: 0.0015\n"), config::ConfigError);
+  EXPECT_THROW(ReleasedWheel("controller_period_s: 0.002\nlink: {delay_s: 0.003}\n"),
+               config::ConfigError);
+  EXPECT_THROW(ReleasedWheel("link: {delay_s: -0.001}\n"), config::ConfigError);
+  EXPECT_THROW(ReleasedWheel("link: {delay: 0.001}\n"), config::ConfigError);  // unknown key
+}
+
+// A link that loses every frame after the 20th: the controller stops hearing the plant.
+class LossyLink final : public Link {
+ public:
+  void SendFrame(const control::SensorFrame& f) override {
+    if (f.sequence <= 20) inner_.SendFrame(f);
+  }
+  std::optional<control::ActuatorCommand> ReceiveCommand() override { return inner_.ReceiveCommand(); }
+  std::optional<control::SensorFrame> ReceiveFrame() override { return inner_.ReceiveFrame(); }
+  void SendCommand(const control::ActuatorCommand& c) override { inner_.SendCommand(c); }
+
+ private:
+  InProcessLink inner_;
+};
+
+TEST(Engine, MissingLinkDataIsALatchedFault) {
+  LossyLink link;
+  Simulation::Options opt;
+  opt.link = &link;
+  Simulation sim(ReleasedWheel(""), opt);
+  while (!sim.Done()) sim.Step();
+  EXPECT_TRUE(sim.health().faulted());
+  EXPECT_EQ(sim.health().first_fault_tick(), 20);
+  EXPECT_TRUE(sim.health().latched_faults() & kHealthLinkMissing);
+  const Recording& rec = sim.recording();
+  EXPECT_EQ(static_cast<std::uint32_t>(rec.at(19, kHealth)) & kHealthFaultMask, 0u);
+  // Latched: every later row carries the fault.
+  for (std::size_t r = 20; r < rec.rows(); ++r) {
+    ASSERT_TRUE(static_cast<std::uint32_t>(rec.at(r, kHealth)) & kHealthLinkMissing) << r;
+  }
+}
+
+TEST(Runner, AFaultFailsTheRunEvenWithoutExpectations) {
+  // A zero-length link delay line never fails, so use a run whose generator gets a NaN: a
+  // non-finite speed profile is refused at load, hence build the scenario in code.
+  Scenario s = ReleasedWheel("");
+  s.zero_torque_shift_rad = Profile(std::vector<std::pair<double, double>>{
+      {0.0, 0.0}, {0.1, 0.0}, {0.1000001, std::numeric_limits<double>::infinity()}});
+  RunOptions opt;
+  opt.write_files = false;
+  const RunResult r = RunScenario(s, "", opt);
+  EXPECT_FALSE(r.passed);
+  EXPECT_NE(r.fault.find("feel_fault"), std::string::npos) << r.fault;
 }
 
 TEST(Runner, WritesRunFilesAndFailsAFailedExpectation) {

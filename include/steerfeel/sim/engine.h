@@ -1,126 +1,142 @@
 #pragma once
-// The fixed-step closed loop of DESIGN.md ("One tick of the closed loop"), deterministic:
+// The fixed-step, multi-rate closed loop, composed of a plant side, a link, a controller and
+// record sinks (docs/architecture.md has the picture and the tick order):
 //
-//   driver  --hand torque-->  rig column  <--(-tau_ref, lag, cogging)--  FFb  <--tau_ref-- feel
-//   rig encoder (wheel angle / rate) -> feel; pinion reference = wheel angle / steering ratio
-//   rack actuator (<= 6 rad/s, +-9 rad, curbs) -> vehicle -> rack load, speed, a_y ...
+//   plant side (driver, rig, vehicle, road) --SensorFrame-->  link  --> controller (ECU)
+//   plant side                              <--ActuatorCommand-- link <-- controller
 //
-// Each tick (dt, 1 kHz by default): the driver and the generator read the sensors of the end
-// of the previous tick (sample and hold, as the rig's ECU does); then the rig and the vehicle
-// advance by dt. The generator's return-to-centre integrator runs at its own 100 Hz inside.
-// Recording writes one row per `record_every` ticks into memory reserved up front.
+// One plant tick k (t = k dt, dt = scenario.dt_s):
+//   1. if k is a controller tick j (k = j M, M = controller period / dt): the pacer waits for
+//      tick j; the plant side samples its sensors as they are at t (the end of tick k-1) into
+//      frame j and sends it; the controller receives the frame that arrives now (frame j - N
+//      with a delay of N periods), answers it, and the plant receives the command that arrives
+//      now. The command is held until the next one arrives (sample and hold).
+//   2. the driver reads the wheel and the car at t; the rig steps by dt with the driver's
+//      torque, the held tau_ref and pinion reference, and the vehicle's rack load from tick
+//      k-1; the vehicle steps by dt with the rig's new pinion angle.
+//   3. the health word of the tick is formed; every record_every-th tick (and the first) one
+//      record goes to each sink.
+// Outputs one tick old: the rack load the rig reads (vehicle of tick k-1), and everything the
+// controller and the driver read (sampled at the start of the tick).
 
-#include <array>
 #include <cstddef>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
-#include <string_view>
 #include <vector>
 
+#include "steerfeel/control/controller.h"
+#include "steerfeel/control/frames.h"
 #include "steerfeel/feel/feel_model.h"
 #include "steerfeel/plant/driver.h"
 #include "steerfeel/plant/rig.h"
-#include "steerfeel/plant/vehicle.h"
+#include "steerfeel/plant/vehicle_model.h"
+#include "steerfeel/sim/health.h"
+#include "steerfeel/sim/link.h"
+#include "steerfeel/sim/pacer.h"
+#include "steerfeel/sim/record.h"
 #include "steerfeel/sim/scenario.h"
 
 namespace steerfeel::sim {
 
-/// Columns of a recorded run, in run.csv order.
-enum Column : std::size_t {
-  kTime = 0,
-  kSpeed,
-  kWheelAngle,
-  kWheelRate,
-  kPinionRef,
-  kPinionAngle,
-  kRoadWheelAngle,
-  kDriverTorque,
-  kRefTorque,
-  kActuatorTorque,
-  kCoggingTorque,
-  kYawRate,
-  kLatAccel,
-  kRackLoad,
-  kFeelFirst,  // then one per feel feature
-  kEstimatedTorque = kFeelFirst + feel::kFeatureCount,
-  kCurveTorque,
-  kEncoderRate,
-  kPinionRate,
-  kSideslip,
-  kSlipFront,
-  kX,
-  kY,
-  kHeading,
-  kAligningTorque,
-  kZeroTorqueShift,
-  kStationaryCentre,
-  kFeelStatus,
-  kDriverPhase,
-  kColumnCount
-};
+/// Builds the vehicle model a scenario names. @throws std::invalid_argument.
+std::unique_ptr<plant::VehicleModel> MakeVehicle(const Scenario& sc);
 
-/// Column names (run.csv header), indexed by Column.
-const std::array<std::string, kColumnCount>& ColumnNames();
-/// Index of a column name; -1 if unknown.
-int ColumnIndex(std::string_view name);
-
-/// A recorded run: rows of kColumnCount doubles, reserved before the run starts.
-class Recording {
+/// The plant side: driver, rig, vehicle and the scenario's profiles. Knows nothing of the
+/// controller but the frame it produces and the command it consumes.
+class PlantSide {
  public:
-  void Reserve(std::size_t rows) { data_.reserve(rows * kColumnCount); }
-  double* AppendRow() {
-    data_.resize(data_.size() + kColumnCount);
-    return data_.data() + data_.size() - kColumnCount;
-  }
-  std::size_t rows() const { return data_.size() / kColumnCount; }
-  double at(std::size_t row, std::size_t col) const { return data_[row * kColumnCount + col]; }
-  void set(std::size_t row, std::size_t col, double v) { data_[row * kColumnCount + col] = v; }
-  /// Writes CSV with the header of ColumnNames(). @throws std::runtime_error on I/O failure.
-  void WriteCsv(const std::string& path) const;
+  /// @throws std::invalid_argument if a model rejects its parameters.
+  explicit PlantSide(const Scenario& sc);
+
+  /// The sensors as they are now (end of the last step), stamped t_s and `sequence`.
+  control::SensorFrame Sense(double t_s, std::uint64_t sequence) const;
+  /// The command held before the first one arrives: no torque, the rack where it is.
+  control::ActuatorCommand InitialCommand() const;
+  /// One plant step of dt_s from t_s with the held command.
+  void Step(const control::ActuatorCommand& cmd, double t_s, double dt_s);
+  /// Health bits of the last step (rig, vehicle, non-finite state).
+  std::uint32_t health() const { return health_; }
+
+  const plant::RigOutput& rig() const { return rig_.output(); }
+  const plant::VehicleOutput& vehicle() const { return vehicle_->output(); }
+  const plant::DriverOutput& driver() const { return driver_out_; }
+  const plant::VehicleModel& vehicle_model() const { return *vehicle_; }
 
  private:
-  std::vector<double> data_;
+  const Scenario& sc_;
+  plant::Rig rig_;
+  std::unique_ptr<plant::VehicleModel> vehicle_;
+  plant::Driver driver_;
+  plant::DriverOutput driver_out_;
+  std::uint32_t health_ = 0;
 };
 
 /// The closed loop of one scenario.
 class Simulation {
  public:
-  /// @throws std::invalid_argument if a model rejects its parameters.
-  explicit Simulation(const Scenario& scenario);
+  struct Options {
+    /// Keep every record in memory (recording()); off for long runs that stream to sinks.
+    bool record_in_memory = true;
+    /// Carries frames and commands; nullptr: an in-process link with the scenario's delay.
+    Link* link = nullptr;
+    /// Paces controller ticks; nullptr: as fast as possible.
+    Pacer* pacer = nullptr;
+  };
 
-  /// One tick. Never throws.
+  /// @throws std::invalid_argument if a model rejects its parameters or the scenario's rates
+  /// do not fit (controller period a multiple of dt, delay a multiple of the period).
+  explicit Simulation(const Scenario& scenario) : Simulation(scenario, Options{}) {}
+  Simulation(const Scenario& scenario, const Options& options);
+
+  /// Records also go to `sink` (not owned; must outlive the run). Before the first Step().
+  void AddSink(RecordSink* sink) { sinks_.push_back(sink); }
+
+  /// One plant tick. Never throws.
   void Step();
   bool Done() const { return step_ >= steps_total_; }
   std::int64_t steps_done() const { return step_; }
   std::int64_t steps_total() const { return steps_total_; }
   double time_s() const { return step_ * sc_.dt_s; }
+  /// Records a full run makes (the first tick and every record_every-th).
+  std::int64_t rows_total() const;
 
   const Recording& recording() const { return rec_; }
-  /// Fills the curve_torque_Nm column of the recording (call once the run is done).
-  void FillCurveColumn();
-  const feel::FeelOutput& feel_output() const { return feel_out_; }
-  const plant::RigOutput& rig_output() const { return rig_.output(); }
-  const plant::VehicleOutput& vehicle_output() const { return vehicle_.output(); }
+  const feel::FeelOutput& feel_output() const { return controller_.feel_output(); }
+  const plant::RigOutput& rig_output() const { return plant_.rig(); }
+  const plant::VehicleOutput& vehicle_output() const { return plant_.vehicle(); }
+  const HealthMonitor& health() const { return health_; }
   /// True if the generator ever flagged a non-finite input or internal fault.
-  bool feel_fault_seen() const { return feel_fault_seen_; }
+  bool feel_fault_seen() const { return health_.CountOf(kHealthFeelFault) > 0; }
+  /// Controller period in plant ticks (M) and the link's delay in controller periods (N).
+  int ticks_per_controller_period() const { return ticks_per_period_; }
+  int link_delay_periods() const { return delay_periods_; }
 
  private:
-  void Record(double t, double driver_torque, const plant::RigInput& rin);
+  void ControllerTick(double t);
+  void Record(double t, std::uint32_t health_word);
 
   Scenario sc_;
-  feel::FeelModel feel_;
-  feel::FeelModel curve_;  // a second generator, reset per row: the static curve
-  plant::Rig rig_;
-  plant::SingleTrackVehicle vehicle_;
-  plant::Driver driver_;
-  feel::FeelOutput feel_out_;
-  plant::DriverOutput driver_out_;
+  PlantSide plant_;
+  control::Controller controller_;
+  feel::FeelModel curve_;  // a second generator, reset per row: the static curve column
+  std::unique_ptr<InProcessLink> own_link_;
+  Link* link_ = nullptr;
+  AsFastAsPossiblePacer fast_pacer_;
+  Pacer* pacer_ = nullptr;
+  std::vector<RecordSink*> sinks_;
   Recording rec_;
+  bool record_in_memory_ = true;
+  int ticks_per_period_ = 1;
+  int delay_periods_ = 0;
+  control::ActuatorCommand held_;
+  std::uint64_t frames_sent_ = 0;
+  std::uint64_t last_command_sequence_ = 0;
+  bool frame_seen_ = false, command_seen_ = false;
+  std::uint32_t tick_health_ = 0;  // controller-tick bits, held until the next controller tick
+  HealthMonitor health_;
   std::int64_t step_ = 0;
   std::int64_t steps_total_ = 0;
-  bool feel_fault_seen_ = false;
 };
 
 }  // namespace steerfeel::sim

@@ -26,6 +26,10 @@ struct RunResult {
   std::vector<ExpectationResult> expectations;
   std::vector<std::pair<std::string, double>> metrics;
   std::string error;  // set when the run could not be done (then passed = false)
+  /// Ticks each health bit (health.h) was raised, in kHealthBits order.
+  std::vector<std::pair<std::string, long long>> health_counts;
+  /// Set when a fault was raised (then passed = false): when, and which bits.
+  std::string fault;
 };
 
 struct RunOptions {

@@ -65,6 +65,15 @@ struct Scenario {
   double dt_s = 1e-3;
   std::uint64_t seed = 1;
   int record_every = 1;     // record every n-th step
+  /// Controller (ECU) period; a whole multiple of dt_s (the plant's step). 0: dt_s.
+  double controller_period_s = 0.0;
+  /// Transport delay of the link in each direction, a whole number of controller periods
+  /// (`link: {delay_s: ...}`); 0 = none.
+  double link_delay_s = 0.0;
+  /// `vehicle: {model: ...}`: which vehicle model runs behind the vehicle interface.
+  std::string vehicle_model = "single_track";
+
+  double controller_period() const { return controller_period_s > 0 ? controller_period_s : dt_s; }
 
   feel::FeelParams feel;
   plant::RigParams rig;

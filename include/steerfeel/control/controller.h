@@ -1,0 +1,51 @@
+#pragma once
+// The controller unit: what runs on the rig's ECU. It owns the torque-feedback generator and
+// the ECU's mapping of sensors (encoder -> reference pinion angle through the steering ratio)
+// and nothing else; the same code runs in steerfeel-sim, as the LCM feel node and behind the
+// CAN gateway.
+//
+//   reference pinion angle = encoder angle / steering_ratio         (thesis: 1:1)
+//   reference pinion rate  = encoder rate  / steering_ratio
+//   tau_ref                = FeelModel::step(reference pinion, rack pinion, speed, shift)
+//   pinion reference       = reference pinion angle (the rack actuator follows the wheel)
+
+#include <cstdint>
+
+#include "steerfeel/control/frames.h"
+#include "steerfeel/feel/feel_model.h"
+#include "steerfeel/feel/feel_params.h"
+
+namespace steerfeel::control {
+
+struct ControllerParams {
+  feel::FeelParams feel;
+  /// Steering-wheel angle per pinion angle (> 0; thesis 1:1).
+  double steering_ratio = 1.0;
+};
+
+class Controller {
+ public:
+  /// @throws std::invalid_argument if the generator rejects its parameters or the steering
+  /// ratio is not finite and > 0.
+  explicit Controller(const ControllerParams& params);
+
+  /// One controller period: answers `frame` with one command. Never throws, allocates nothing;
+  /// a non-finite frame gives a zero-torque command flagged kCommandFeelFault.
+  ActuatorCommand Step(const SensorFrame& frame, double dt_s) noexcept;
+
+  /// Back to the state as constructed.
+  void Reset() noexcept;
+
+  /// The generator's full output of the last Step() (per-feature contributions, status).
+  const feel::FeelOutput& feel_output() const { return feel_out_; }
+  const ControllerParams& params() const { return p_; }
+
+ private:
+  ControllerParams p_;
+  feel::FeelModel feel_;
+  feel::FeelOutput feel_out_;
+  std::uint64_t sequence_ = 0;
+  std::uint64_t last_frame_sequence_ = 0;
+};
+
+}  // namespace steerfeel::control

@@ -1,0 +1,51 @@
+#pragma once
+// The only two things that cross between the plant side and the controller (DESIGN.md): the
+// sensor frame the rig's ECU receives and the actuator command it sends. In one process they
+// pass through an in-process link; between processes they are LCM messages
+// (STEERFEEL_RIG_STATE + STEERFEEL_VEHICLE_STATE, STEERFEEL_FEEDBACK_CMD); against hardware
+// they are CAN frames translated by the gateway. Their fields map one to one onto those.
+//
+// Signs (DESIGN.md): angles + counter-clockwise seen by the driver = left; tau_ref + resists a
+// + angle; the FFb actuator applies -tau_ref to the column.
+
+#include <cstdint>
+
+namespace steerfeel::control {
+
+/// What the ECU receives each controller period.
+struct SensorFrame {
+  double time_s = 0.0;              // plant time the values were sampled at
+  std::uint64_t sequence = 0;       // +1 per frame, first frame 1 (0 = none yet)
+  // FFb actuator (steering-wheel side), as its encoder reports them.
+  double encoder_angle_rad = 0.0;   // steering-wheel angle from the encoder, + left
+  double encoder_rate_rads = 0.0;   // its rate (the actuator's speed estimate)
+  double estimated_torque_Nm = 0.0; // the actuator's torque estimate, sign of tau_ref
+  // Rack actuator.
+  double pinion_angle_rad = 0.0;    // measured pinion angle, + left
+  double pinion_rate_rads = 0.0;
+  // Vehicle.
+  double vehicle_speed_mps = 0.0;   // longitudinal speed (sign: + forward)
+  double zero_torque_shift_rad = 0.0;  // oversteer displacement of the zero-torque position
+};
+
+/// Status bits of ActuatorCommand::status (the controller's own view).
+enum CommandStatus : std::uint32_t {
+  kCommandOk = 0,
+  kCommandFeelFault = 1u << 0,     // the generator flagged a non-finite input/dt/intermediate:
+                                   // torque_ref_Nm is 0
+  kCommandFeelLimited = 1u << 1,   // the final stage saturated or slew-limited the torque
+  kCommandStaleFrame = 1u << 2,    // the frame's sequence did not advance
+};
+
+/// What the ECU sends back, once per frame it answers.
+struct ActuatorCommand {
+  double time_s = 0.0;                  // controller time the command was computed at
+  std::uint64_t sequence = 0;           // +1 per command, first 1 (0 = none yet)
+  double torque_ref_Nm = 0.0;           // tau_ref for the FFb actuator, + resists a + angle
+  double pinion_reference_rad = 0.0;    // position reference for the rack actuator, + left
+  std::uint32_t status = kCommandOk;    // CommandStatus bits
+  std::uint64_t answers_sequence = 0;   // sequence of the frame this command answers
+  double answers_time_s = 0.0;          // and its time_s (latency = receive time - this)
+};
+
+}  // namespace steerfeel::control

@@ -1,0 +1,61 @@
+#include "steerfeel/control/controller.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace steerfeel::control {
+namespace {
+
+const ControllerParams& Checked(const ControllerParams& p) {
+  if (!(std::isfinite(p.steering_ratio) && p.steering_ratio > 0.0)) {
+    throw std::invalid_argument("ControllerParams.steering_ratio = " +
+                                std::to_string(p.steering_ratio) + ": must be finite and > 0");
+  }
+  return p;
+}
+
+}  // namespace
+
+Controller::Controller(const ControllerParams& params)
+    : p_(Checked(params)), feel_(params.feel) {}
+
+void Controller::Reset() noexcept {
+  feel_.reset();
+  feel_out_ = feel::FeelOutput{};
+  sequence_ = 0;
+  last_frame_sequence_ = 0;
+}
+
+ActuatorCommand Controller::Step(const SensorFrame& frame, double dt_s) noexcept {
+  const double ratio = p_.steering_ratio;
+  feel::FeelInput in;
+  in.pinion_angle_rad = frame.encoder_angle_rad / ratio;
+  in.pinion_rate_rads = frame.encoder_rate_rads / ratio;
+  in.rack_pinion_angle_rad = frame.pinion_angle_rad;
+  in.vehicle_speed_mps = frame.vehicle_speed_mps;
+  in.zero_torque_shift_rad = frame.zero_torque_shift_rad;
+  feel_out_ = feel_.step(in, dt_s);
+
+  ActuatorCommand cmd;
+  cmd.time_s = frame.time_s;
+  cmd.sequence = ++sequence_;
+  cmd.torque_ref_Nm = feel_out_.torque_Nm;
+  // The rack follows the wheel: the same mapping, and a finite value even for a bad frame
+  // (hold the centre rather than send NaN to an actuator).
+  cmd.pinion_reference_rad = std::isfinite(in.pinion_angle_rad) ? in.pinion_angle_rad : 0.0;
+  if (feel_out_.status &
+      (feel::kStatusInvalidInput | feel::kStatusInvalidDt | feel::kStatusInternalFault)) {
+    cmd.status |= kCommandFeelFault;
+  }
+  if (feel_out_.status & (feel::kStatusSaturated | feel::kStatusSlewLimited)) {
+    cmd.status |= kCommandFeelLimited;
+  }
+  if (frame.sequence != 0 && frame.sequence <= last_frame_sequence_) cmd.status |= kCommandStaleFrame;
+  if (frame.sequence > last_frame_sequence_) last_frame_sequence_ = frame.sequence;
+  cmd.answers_sequence = frame.sequence;
+  cmd.answers_time_s = frame.time_s;
+  return cmd;
+}
+
+}  // namespace steerfeel::control

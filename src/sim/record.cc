@@ -1,0 +1,222 @@
+#include "steerfeel/sim/record.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+namespace steerfeel::sim {
+
+const std::array<std::string, kColumnCount>& ColumnNames() {
+  static const std::array<std::string, kColumnCount> names = [] {
+    std::array<std::string, kColumnCount> n;
+    n[kTime] = "time_s";
+    n[kSpeed] = "speed_mps";
+    n[kWheelAngle] = "wheel_angle_rad";
+    n[kWheelRate] = "wheel_rate_rads";
+    n[kPinionRef] = "pinion_ref_rad";
+    n[kPinionAngle] = "pinion_angle_rad";
+    n[kRoadWheelAngle] = "road_wheel_angle_rad";
+    n[kDriverTorque] = "driver_torque_Nm";
+    n[kRefTorque] = "ref_torque_Nm";
+    n[kActuatorTorque] = "actuator_torque_Nm";
+    n[kCoggingTorque] = "cogging_torque_Nm";
+    n[kYawRate] = "yaw_rate_rads";
+    n[kLatAccel] = "lat_accel_mps2";
+    n[kRackLoad] = "rack_load_Nm";
+    for (std::size_t i = 0; i < feel::kFeatureCount; ++i) {
+      n[kFeelFirst + i] = "feel_" + std::string(feel::kFeatureNames[i]) + "_Nm";
+    }
+    n[kEstimatedTorque] = "estimated_torque_Nm";
+    n[kCurveTorque] = "curve_torque_Nm";
+    n[kEncoderRate] = "encoder_rate_rads";
+    n[kPinionRate] = "pinion_rate_rads";
+    n[kSideslip] = "sideslip_rad";
+    n[kSlipFront] = "slip_front_rad";
+    n[kX] = "x_m";
+    n[kY] = "y_m";
+    n[kHeading] = "heading_rad";
+    n[kAligningTorque] = "aligning_torque_Nm";
+    n[kZeroTorqueShift] = "zero_torque_shift_rad";
+    n[kStationaryCentre] = "stationary_centre_rad";
+    n[kFeelStatus] = "feel_status";
+    n[kDriverPhase] = "driver_phase";
+    n[kHealth] = "health";
+    return n;
+  }();
+  return names;
+}
+
+int ColumnIndex(std::string_view name) {
+  const auto& n = ColumnNames();
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (n[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::size_t FormatNumber(double v, char* out) {
+  // %.10g keeps sub-mN·m and sub-mrad detail; same bits in, same text out.
+  const int n = std::snprintf(out, 32, "%.10g", v);
+  return n > 0 ? static_cast<std::size_t>(n) : 0;
+}
+
+namespace {
+
+constexpr std::size_t kBufferBytes = 1 << 16;
+constexpr std::size_t kMaxRowBytes = kColumnCount * 33 + 2;
+
+std::string HeaderLine() {
+  std::string h;
+  const auto& names = ColumnNames();
+  for (std::size_t c = 0; c < kColumnCount; ++c) h += (c ? "," : "") + names[c];
+  return h + '\n';
+}
+
+}  // namespace
+
+void Recording::WriteCsv(const std::string& path) const {
+  CsvSink sink(path);
+  for (std::size_t r = 0; r < rows(); ++r) sink.Write(row(r));
+  sink.Close();
+}
+
+CsvSink::CsvSink(std::string path) : path_(std::move(path)), partial_(path_ + ".partial") {
+  f_ = std::fopen(partial_.c_str(), "wb");
+  if (!f_) {
+    throw std::runtime_error(partial_ + ": cannot create (" + std::strerror(errno) + ")");
+  }
+  buf_.resize(kBufferBytes + kMaxRowBytes);
+  const std::string h = HeaderLine();
+  std::memcpy(buf_.data(), h.data(), h.size());
+  used_ = h.size();
+}
+
+CsvSink::~CsvSink() {
+  if (f_) {
+    std::fclose(f_);
+    std::remove(partial_.c_str());
+  }
+}
+
+void CsvSink::Flush() {
+  if (used_ == 0 || failed_) {
+    used_ = 0;
+    return;
+  }
+  if (std::fwrite(buf_.data(), 1, used_, f_) != used_) {
+    failed_ = true;
+    errno_ = errno;
+  }
+  used_ = 0;
+}
+
+void CsvSink::Write(const double* row) {
+  char* p = buf_.data() + used_;
+  for (std::size_t c = 0; c < kColumnCount; ++c) {
+    if (c) *p++ = ',';
+    p += FormatNumber(row[c], p);
+  }
+  *p++ = '\n';
+  used_ = static_cast<std::size_t>(p - buf_.data());
+  ++rows_;
+  if (used_ >= kBufferBytes) Flush();
+}
+
+void CsvSink::Close() {
+  if (!f_) return;
+  Flush();
+  const bool flushed = std::fflush(f_) == 0;
+  if (!flushed && !failed_) {
+    failed_ = true;
+    errno_ = errno;
+  }
+  const bool closed = std::fclose(f_) == 0;
+  f_ = nullptr;
+  if (!closed && !failed_) {
+    failed_ = true;
+    errno_ = errno;
+  }
+  if (failed_) {
+    std::remove(partial_.c_str());
+    throw std::runtime_error(path_ + ": write failed (" + std::strerror(errno_) +
+                             "); nothing was kept");
+  }
+  if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
+    const int e = errno;
+    std::remove(partial_.c_str());
+    throw std::runtime_error(path_ + ": cannot rename " + partial_ + " into place (" +
+                             std::strerror(e) + ")");
+  }
+}
+
+Recording ReadRecordCsv(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot open");
+  std::string line;
+  if (!std::getline(f, line)) throw std::runtime_error(path + ": empty file (no header)");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  std::vector<int> map;  // file column -> record column (-1: ignored)
+  std::vector<std::string> header;
+  bool any = false;
+  for (std::size_t a = 0;;) {
+    const std::size_t b = line.find(',', a);
+    std::string name = line.substr(a, b == std::string::npos ? std::string::npos : b - a);
+    const int idx = ColumnIndex(name);
+    for (std::size_t i = 0; i < map.size(); ++i) {
+      if (idx >= 0 && map[i] == idx) {
+        throw std::runtime_error(path + ":1: column " + name + " appears twice");
+      }
+    }
+    any = any || idx >= 0;
+    map.push_back(idx);
+    header.push_back(std::move(name));
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  if (!any) {
+    throw std::runtime_error(path + ":1: no known column in the header (expected e.g. time_s)");
+  }
+  Recording rec;
+  std::size_t lineno = 1;
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    double* row = rec.AppendRow();
+    for (std::size_t c = 0; c < kColumnCount; ++c) row[c] = std::nan("");
+    std::size_t field = 0;
+    const char* p = line.c_str();
+    for (;;) {
+      const char* end = std::strchr(p, ',');
+      if (!end) end = p + std::strlen(p);
+      if (field >= map.size()) {
+        throw std::runtime_error(path + ":" + std::to_string(lineno) + ": more fields than the " +
+                                 std::to_string(map.size()) + " of the header");
+      }
+      if (map[field] >= 0) {
+        char* stop = nullptr;
+        const double v = std::strtod(p, &stop);
+        if (stop != end || p == end) {
+          throw std::runtime_error(path + ":" + std::to_string(lineno) + ": column " +
+                                   header[field] + ": '" + std::string(p, end) +
+                                   "' is not a number");
+        }
+        row[map[field]] = v;
+      }
+      ++field;
+      if (*end == '\0') break;
+      p = end + 1;
+    }
+    if (field != map.size()) {
+      throw std::runtime_error(path + ":" + std::to_string(lineno) + ": " + std::to_string(field) +
+                               " fields, the header has " + std::to_string(map.size()));
+    }
+  }
+  if (f.bad()) throw std::runtime_error(path + ": read failed");
+  return rec;
+}
+
+}  // namespace steerfeel::sim

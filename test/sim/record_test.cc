@@ -1,0 +1,150 @@
+// Records: the streaming CSV sink, its failure handling, and the reader.
+#include "steerfeel/sim/record.h"
+
+#include <sys/resource.h>
+
+#include <csignal>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "common/temp_file.h"
+
+namespace steerfeel::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Slurp(const std::string& path) {
+  std::stringstream s;
+  s << std::ifstream(path).rdbuf();
+  return s.str();
+}
+
+std::vector<double> Row(double base) {
+  std::vector<double> r(kColumnCount);
+  for (std::size_t c = 0; c < kColumnCount; ++c) r[c] = base + 0.1 * static_cast<double>(c);
+  return r;
+}
+
+TEST(CsvSink, WritesTheHeaderAndRowsAndRenamesIntoPlaceOnlyOnClose) {
+  const std::string path = steerfeel::testing::TestTempDir() + "/run.csv";
+  {
+    CsvSink sink(path);
+    sink.Write(Row(1.0).data());
+    sink.Write(Row(-2.5).data());
+    EXPECT_FALSE(fs::exists(path));            // not before Close()
+    EXPECT_TRUE(fs::exists(path + ".partial"));
+    sink.Close();
+    EXPECT_EQ(sink.rows_written(), 2u);
+  }
+  EXPECT_FALSE(fs::exists(path + ".partial"));
+  const std::string text = Slurp(path);
+  EXPECT_EQ(text.rfind("time_s,speed_mps,wheel_angle_rad,", 0), 0u);
+  EXPECT_NE(text.find(",health\n"), std::string::npos);
+  // Line 2 starts with 1 and 1.1; line 3 with -2.5 and -2.4 (values chosen by hand).
+  EXPECT_NE(text.find("\n1,1.1,1.2,"), std::string::npos);
+  EXPECT_NE(text.find("\n-2.5,-2.4,-2.3,"), std::string::npos);
+}
+
+TEST(CsvSink, DestroyedWithoutCloseLeavesNoFile) {
+  const std::string path = steerfeel::testing::TestTempDir() + "/run.csv";
+  {
+    CsvSink sink(path);
+    sink.Write(Row(1.0).data());
+  }
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(path + ".partial"));
+}
+
+TEST(CsvSink, AFolderThatDoesNotExistIsNamedInTheError) {
+  const std::string path = steerfeel::testing::TestTempDir() + "/no/such/dir/run.csv";
+  try {
+    CsvSink sink(path);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+TEST(CsvSink, AFullDiskFailsCloseAndKeepsNothing) {
+  // RLIMIT_FSIZE makes writes past 64 KiB fail with EFBIG, as a full disk fails them with
+  // ENOSPC (SIGXFSZ ignored so the write returns the error).
+  const std::string path = steerfeel::testing::TestTempDir() + "/run.csv";
+  std::signal(SIGXFSZ, SIG_IGN);
+  rlimit old{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
+  rlimit small = old;
+  small.rlim_cur = 64 * 1024;
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  bool threw = false;
+  {
+    CsvSink sink(path);
+    const std::vector<double> row = Row(0.123456789);
+    for (int i = 0; i < 5000; ++i) sink.Write(row.data());  // ~5000 x 500 bytes
+    try {
+      sink.Close();
+    } catch (const std::runtime_error& e) {
+      threw = true;
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &old), 0);
+  EXPECT_TRUE(threw);
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(path + ".partial"));
+}
+
+TEST(ReadRecordCsv, ReadsBackWhatTheSinkWrote) {
+  const std::string path = steerfeel::testing::TestTempDir() + "/run.csv";
+  Recording rec;
+  rec.Write(Row(1.0).data());
+  rec.Write(Row(2.0).data());
+  rec.WriteCsv(path);
+  const Recording back = ReadRecordCsv(path);
+  ASSERT_EQ(back.rows(), 2u);
+  EXPECT_DOUBLE_EQ(back.at(0, kTime), 1.0);
+  EXPECT_DOUBLE_EQ(back.at(1, kRefTorque), 2.0 + 0.1 * static_cast<double>(kRefTorque));
+}
+
+TEST(ReadRecordCsv, AMeasurementWithSomeColumnsInItsOwnOrder) {
+  const std::string path = steerfeel::testing::WriteTestFile(
+      "measured.csv",
+      "torque_from_rig,pinion_angle_rad,time_s\n"
+      "9,0.5,0.001\n"
+      "8,-0.25,0.002\n");
+  const Recording rec = ReadRecordCsv(path);
+  ASSERT_EQ(rec.rows(), 2u);
+  EXPECT_EQ(rec.at(0, kTime), 0.001);
+  EXPECT_EQ(rec.at(1, kPinionAngle), -0.25);
+  EXPECT_TRUE(std::isnan(rec.at(0, kRefTorque)));  // not measured
+}
+
+TEST(ReadRecordCsv, ABadNumberNamesFileLineAndColumn) {
+  const std::string path = steerfeel::testing::WriteTestFile(
+      "bad.csv", "time_s,ref_torque_Nm\n0.001,1.5\n0.002,abc\n");
+  try {
+    ReadRecordCsv(path);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path + ":3: column ref_torque_Nm: 'abc' is not a number"),
+              std::string::npos)
+        << msg;
+  }
+}
+
+TEST(ReadRecordCsv, AShortRowAndAFileWithoutKnownColumnsAreRefused) {
+  const std::string short_row =
+      steerfeel::testing::WriteTestFile("short.csv", "time_s,ref_torque_Nm\n0.001\n");
+  EXPECT_THROW(ReadRecordCsv(short_row), std::runtime_error);
+  const std::string unknown = steerfeel::testing::WriteTestFile("unknown.csv", "a,b\n1,2\n");
+  EXPECT_THROW(ReadRecordCsv(unknown), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace steerfeel::sim
