@@ -183,7 +183,7 @@ int main(int argc, char** argv) {
       }
     }
     if (!r.error.empty()) why = r.error;
-    if (r.feel_fault) why += (why.empty() ? "" : "; ") + std::string("generator fault flagged");
+    if (!r.fault.empty()) why += (why.empty() ? "" : "; ") + r.fault;
     if (!r.passed) ++failed;
     std::printf("%-40s %-6s %10.1f %10.0f  %s\n", r.name.c_str(),
                 r.error.empty() ? (r.passed ? "PASS" : "FAIL") : "ERROR", r.duration_s,
