@@ -1,6 +1,7 @@
 #include "steerfeel/sim/record.h"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -58,9 +59,21 @@ int ColumnIndex(std::string_view name) {
 }
 
 std::size_t FormatNumber(double v, char* out) {
-  // %.10g keeps sub-mN·m and sub-mrad detail; same bits in, same text out.
-  const int n = std::snprintf(out, 32, "%.10g", v);
-  return n > 0 ? static_cast<std::size_t>(n) : 0;
+  // The shortest text that reads back to the same double (exact, and faster than printf).
+  // JSON-like spellings for the non-finite: nan, inf, -inf (numpy and strtod read them).
+  // Fast paths, exact too: zero (half the columns of a typical row: inactive features) and
+  // whole numbers (status words, phase indices).
+  if (v == 0.0) {
+    if (std::signbit(v)) *out++ = '-', *out = '0';
+    else *out = '0';
+    return std::signbit(v) ? 2 : 1;
+  }
+  if (std::abs(v) < 1e15 && v == std::trunc(v)) {
+    const auto r = std::to_chars(out, out + 32, static_cast<long long>(v));
+    return static_cast<std::size_t>(r.ptr - out);
+  }
+  const auto r = std::to_chars(out, out + 32, v);
+  return r.ec == std::errc() ? static_cast<std::size_t>(r.ptr - out) : 0;
 }
 
 namespace {

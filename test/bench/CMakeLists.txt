@@ -5,3 +5,7 @@ target_link_libraries(bench_feel PRIVATE steerfeel_feel benchmark::benchmark ste
 add_executable(bench_sim sim_bench.cc)
 target_link_libraries(bench_sim PRIVATE steerfeel_sim benchmark::benchmark steerfeel_options)
 target_compile_definitions(bench_sim PRIVATE STEERFEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_record record_bench.cc)
+target_link_libraries(bench_record PRIVATE steerfeel_sim benchmark::benchmark steerfeel_options)
+target_compile_definitions(bench_record PRIVATE STEERFEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

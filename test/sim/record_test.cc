@@ -33,6 +33,7 @@ std::vector<double> Row(double base) {
 
 TEST(CsvSink, WritesTheHeaderAndRowsAndRenamesIntoPlaceOnlyOnClose) {
   const std::string path = steerfeel::testing::TestTempDir() + "/run.csv";
+  fs::remove(path);  // from an earlier run of this test
   {
     CsvSink sink(path);
     sink.Write(Row(1.0).data());
@@ -53,6 +54,7 @@ TEST(CsvSink, WritesTheHeaderAndRowsAndRenamesIntoPlaceOnlyOnClose) {
 
 TEST(CsvSink, DestroyedWithoutCloseLeavesNoFile) {
   const std::string path = steerfeel::testing::TestTempDir() + "/run.csv";
+  fs::remove(path);  // from an earlier run of this test
   {
     CsvSink sink(path);
     sink.Write(Row(1.0).data());
@@ -75,6 +77,7 @@ TEST(CsvSink, AFullDiskFailsCloseAndKeepsNothing) {
   // RLIMIT_FSIZE makes writes past 64 KiB fail with EFBIG, as a full disk fails them with
   // ENOSPC (SIGXFSZ ignored so the write returns the error).
   const std::string path = steerfeel::testing::TestTempDir() + "/run.csv";
+  fs::remove(path);  // from an earlier run of this test
   std::signal(SIGXFSZ, SIG_IGN);
   rlimit old{};
   ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
@@ -101,6 +104,7 @@ TEST(CsvSink, AFullDiskFailsCloseAndKeepsNothing) {
 
 TEST(ReadRecordCsv, ReadsBackWhatTheSinkWrote) {
   const std::string path = steerfeel::testing::TestTempDir() + "/run.csv";
+  fs::remove(path);  // from an earlier run of this test
   Recording rec;
   rec.Write(Row(1.0).data());
   rec.Write(Row(2.0).data());
@@ -144,6 +148,46 @@ TEST(ReadRecordCsv, AShortRowAndAFileWithoutKnownColumnsAreRefused) {
   EXPECT_THROW(ReadRecordCsv(short_row), std::runtime_error);
   const std::string unknown = steerfeel::testing::WriteTestFile("unknown.csv", "a,b\n1,2\n");
   EXPECT_THROW(ReadRecordCsv(unknown), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace steerfeel::sim
+
+namespace steerfeel::sim {
+namespace {
+
+TEST(FormatNumber, ShortestTextThatReadsBackToTheSameBits) {
+  char buf[32];
+  const double values[] = {0.1 + 0.2, 1.0 / 3.0, -1e-300, 6.02214076e23, 0.0, -0.0,
+                           2.0 * M_PI / (4096.0 * 9.0), 5e-324};
+  for (double v : values) {
+    const std::size_t n = FormatNumber(v, buf);
+    ASSERT_GT(n, 0u);
+    const double back = std::strtod(std::string(buf, n).c_str(), nullptr);
+    EXPECT_EQ(std::memcmp(&back, &v, sizeof v), 0) << std::string(buf, n);
+  }
+  // By hand: 0.1 + 0.2 needs 17 digits, 0.5 one.
+  EXPECT_EQ(std::string(buf, FormatNumber(0.1 + 0.2, buf)), "0.30000000000000004");
+  EXPECT_EQ(std::string(buf, FormatNumber(0.5, buf)), "0.5");
+  EXPECT_EQ(std::string(buf, FormatNumber(-2.0, buf)), "-2");
+}
+
+}  // namespace
+}  // namespace steerfeel::sim
+
+namespace steerfeel::sim {
+namespace {
+
+TEST(FormatNumber, ZeroAndWholeNumbersTakeTheFastPathAndStayExact) {
+  char buf[32];
+  EXPECT_EQ(std::string(buf, FormatNumber(0.0, buf)), "0");
+  EXPECT_EQ(std::string(buf, FormatNumber(-0.0, buf)), "-0");
+  EXPECT_EQ(std::string(buf, FormatNumber(100000.0, buf)), "100000");
+  EXPECT_EQ(std::string(buf, FormatNumber(-65536.0, buf)), "-65536");
+  EXPECT_EQ(std::string(buf, FormatNumber(4294967295.0, buf)), "4294967295");  // a health word
+  EXPECT_EQ(std::string(buf, FormatNumber(1e300, buf)), "1e+300");  // not the integer path
+  EXPECT_EQ(std::string(buf, FormatNumber(std::nan(""), buf)), "nan");
+  EXPECT_EQ(std::string(buf, FormatNumber(-INFINITY, buf)), "-inf");
 }
 
 }  // namespace
