@@ -89,7 +89,7 @@ SingleTrackVehicle::SingleTrackVehicle(const VehicleParams& params)
   Reset();
 }
 
-void SingleTrackVehicle::Reset(double road_wheel_angle_rad) {
+void SingleTrackVehicle::Reset(double road_wheel_angle_rad, double speed_mps) {
   vy_mps_ = 0.0;
   r_rads_ = 0.0;
   x_m_ = 0.0;
@@ -99,6 +99,7 @@ void SingleTrackVehicle::Reset(double road_wheel_angle_rad) {
   lag_rear_.Reset();
   standstill_.Reset(std::isfinite(road_wheel_angle_rad) ? road_wheel_angle_rad : 0.0);
   out_ = VehicleOutput{};
+  out_.speed_mps = std::isfinite(speed_mps) ? speed_mps : 0.0;
   out_.front_axle_load_N = p_.FrontAxleLoad();
 }
 

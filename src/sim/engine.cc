@@ -57,7 +57,7 @@ PlantSide::PlantSide(const Scenario& sc)
     : sc_(sc), rig_(sc.rig, sc.seed), vehicle_(MakeVehicle(sc)), driver_(BuildDriver(sc)) {
   const double pinion0 = rig_.PinionReferenceFor(sc.initial_wheel_angle_rad);
   rig_.Reset(sc.initial_wheel_angle_rad, pinion0);
-  vehicle_->Reset(pinion0 / vehicle_->steering_gear_ratio());
+  vehicle_->Reset(pinion0 / vehicle_->steering_gear_ratio(), sc.speed_mps(0.0));
 }
 
 control::SensorFrame PlantSide::Sense(double t_s, std::uint64_t sequence) const {
@@ -70,7 +70,7 @@ control::SensorFrame PlantSide::Sense(double t_s, std::uint64_t sequence) const 
   f.estimated_torque_Nm = rig.estimated_torque_Nm;
   f.pinion_angle_rad = rig.pinion_angle_rad;
   f.pinion_rate_rads = rig.pinion_rate_rads;
-  f.vehicle_speed_mps = sc_.speed_mps(t_s);
+  f.vehicle_speed_mps = vehicle_->output().speed_mps;  // measured: the end of the last tick
   f.zero_torque_shift_rad = sc_.zero_torque_shift_rad(t_s);
   return f;
 }

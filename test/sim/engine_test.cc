@@ -130,7 +130,8 @@ struct DirectLoop {
           return plant::Driver(std::move(e));
         }()) {
     rig.Reset(s.initial_wheel_angle_rad, s.initial_wheel_angle_rad / s.rig.steering_ratio);
-    vehicle.Reset(s.initial_wheel_angle_rad / s.rig.steering_ratio / s.vehicle.steering_gear_ratio);
+    vehicle.Reset(s.initial_wheel_angle_rad / s.rig.steering_ratio / s.vehicle.steering_gear_ratio,
+                  s.speed_mps(0.0));
   }
   void Step(int k) {
     const double dt = sc.dt_s, t = k * dt, speed = sc.speed_mps(t);
@@ -151,7 +152,7 @@ struct DirectLoop {
     fin.pinion_angle_rad = r.encoder_angle_rad / sc.rig.steering_ratio;
     fin.pinion_rate_rads = r.encoder_rate_rads / sc.rig.steering_ratio;
     fin.rack_pinion_angle_rad = r.pinion_angle_rad;
-    fin.vehicle_speed_mps = speed;
+    fin.vehicle_speed_mps = v.speed_mps;  // measured: the end of the last tick
     fin.zero_torque_shift_rad = sc.zero_torque_shift_rad(t);
     tau = feel.step(fin, dt).torque_Nm;
     plant::RigInput rin;

@@ -103,7 +103,9 @@ class SingleTrackVehicle {
   const VehicleOutput& Step(const VehicleInput& in, double dt_s);
 
   /// Back to rest at the origin, heading 0, patch untwisted at `road_wheel_angle_rad`.
-  void Reset(double road_wheel_angle_rad = 0.0);
+  /// `speed_mps` is the speed the car already has (reported by output() until the first
+  /// Step()).
+  void Reset(double road_wheel_angle_rad = 0.0, double speed_mps = 0.0);
 
   const VehicleOutput& output() const { return out_; }
   const VehicleParams& params() const { return p_; }

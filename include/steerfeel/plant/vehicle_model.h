@@ -17,8 +17,9 @@ class VehicleModel {
   /// Advances by dt_s. Never throws, never allocates; a non-finite input or dt is flagged in
   /// VehicleOutput::status and leaves the state untouched.
   virtual const VehicleOutput& Step(const VehicleInput& in, double dt_s) = 0;
-  /// Back to rest at the origin with the road wheels at `road_wheel_angle_rad`.
-  virtual void Reset(double road_wheel_angle_rad) = 0;
+  /// Back to the origin, heading 0, road wheels at `road_wheel_angle_rad`, moving straight at
+  /// `speed_mps` (what output().speed_mps reports until the first Step()).
+  virtual void Reset(double road_wheel_angle_rad, double speed_mps) = 0;
   virtual const VehicleOutput& output() const = 0;
   /// Pinion angle per road-wheel angle (> 0).
   virtual double steering_gear_ratio() const = 0;
@@ -34,7 +35,9 @@ class SingleTrackVehicleModel final : public VehicleModel {
   const VehicleOutput& Step(const VehicleInput& in, double dt_s) override {
     return v_.Step(in, dt_s);
   }
-  void Reset(double road_wheel_angle_rad) override { v_.Reset(road_wheel_angle_rad); }
+  void Reset(double road_wheel_angle_rad, double speed_mps) override {
+    v_.Reset(road_wheel_angle_rad, speed_mps);
+  }
   const VehicleOutput& output() const override { return v_.output(); }
   double steering_gear_ratio() const override { return v_.params().steering_gear_ratio; }
   std::string_view model_name() const override { return "single_track"; }
