@@ -13,7 +13,8 @@ vehicle:
   speed_kmh: 5
 rig:
   params: ../../config/rig/thesis_rig.yaml
-  obstacle_max_rad: 3.0
+road:
+  curb_max_pinion_rad: 3.0         # the curb stops the rack at +3 rad of pinion angle
 feel:
   params: ../../config/feel/thesis.yaml
   features: default

@@ -15,14 +15,14 @@ notes: >-
 duration_s: 32
 vehicle:
   params: ../../config/vehicle/volvo_v60.yaml
-  friction_coefficient: 0.3
   speed_kmh: 40
+road:
+  friction_coefficient: 0.3      # wet snow: the vehicle's tyres and the generator's 3.12
 rig:
   params: ../../config/rig/thesis_rig.yaml
 feel:
   params: ../../config/feel/thesis.yaml
   features: default
-  set: {understeer: {friction_coefficient: 0.3}}
 driver:
   - {type: ramp, start_s: 0.5, target_angle_rad: 2.5, rate_rads: 0.1, hold_s: 6.0}
 expect:

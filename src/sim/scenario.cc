@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <sstream>
 
 #include "steerfeel/config/feel_yaml.h"
@@ -30,6 +31,25 @@ std::string Resolve(const std::string& base_file, const std::string& path) {
   const std::filesystem::path p(path);
   if (p.is_absolute()) return path;
   return (std::filesystem::path(base_file).parent_path() / p).lexically_normal().string();
+}
+
+// The node at keys[0].keys[1]... of a map tree, or an undefined node. Iterates the maps
+// rather than using operator[], which on yaml-cpp's nodes may insert or throw.
+YAML::Node FindPath(const YAML::Node& n, const std::string* key, const std::string* end) {
+  if (key == end) return n;
+  if (!n.IsDefined() || !n.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  for (const auto& kv : n) {
+    if (kv.first.Scalar() == *key) return FindPath(kv.second, key + 1, end);
+  }
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+YAML::Node FindPath(const YAML::Node& root, std::initializer_list<std::string> keys) {
+  return FindPath(root, keys.begin(), keys.end());
+}
+
+bool HasPath(const YAML::Node& root, std::initializer_list<std::string> keys) {
+  return FindPath(root, keys).IsDefined();
 }
 
 // `value` is a whole multiple (0, 1, 2, ...) of `unit`, to 1e-9 relative.
@@ -344,7 +364,14 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
       config::ApplyVehicleYaml(set, s.vehicle);
       set.Finish();
     }
-    if (v.Has("friction_coefficient")) v.Read("friction_coefficient", s.vehicle.friction_coefficient);
+    if (v.Has("friction_coefficient")) {
+      v.Fail("friction_coefficient", v.Child("friction_coefficient"),
+             "moved to road.friction_coefficient (one road mu for the vehicle and the generator)");
+    }
+    if (const YAML::Node set = v.Child("set"); HasPath(set, {"friction_coefficient"})) {
+      v.Fail("set", FindPath(set, {"friction_coefficient"}),
+             "friction_coefficient is a road property: give road.friction_coefficient");
+    }
     if (v.Has("speed_kmh") || v.Has("speed_kmh_profile")) {
       s.speed_mps = ReadConstantOrProfile(v, "speed_kmh", 1.0 / 3.6, Profile(0.0));
     } else {
@@ -368,8 +395,14 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
       set.Finish();
     }
     g.Read("initial_wheel_angle_rad", s.initial_wheel_angle_rad);
-    if (g.Has("obstacle_min_rad")) g.Read("obstacle_min_rad", s.rig.rack.obstacle_min_rad);
-    if (g.Has("obstacle_max_rad")) g.Read("obstacle_max_rad", s.rig.rack.obstacle_max_rad);
+    static constexpr std::pair<const char*, const char*> kMoved[] = {
+        {"obstacle_min_rad", "road.curb_min_pinion_rad"},
+        {"obstacle_max_rad", "road.curb_max_pinion_rad"}};
+    for (const auto& [key, now] : kMoved) {
+      if (g.Has(key)) {
+        g.Fail(key, g.Child(key), std::string("moved to ") + now + " (curbs are part of the road)");
+      }
+    }
     g.Finish();
     try {
       s.rig.Validate();
@@ -399,6 +432,37 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
         ReadConstantOrProfile(f, "zero_torque_shift_rad", 1.0, Profile(0.0));
     f.Finish();
     config::ValidateFeelParams(s.feel, file + ": feel");
+  }
+  {  // road: one mu for the vehicle and for the generator's understeer feature, and curbs
+    double mu = 1.0;  // dry asphalt
+    if (r.Has("road")) {
+      MapReader road = r.Sub("road");
+      road.Read("friction_coefficient", mu);
+      if (road.Has("curb_min_pinion_rad")) {
+        road.Read("curb_min_pinion_rad", s.rig.rack.obstacle_min_rad);
+      }
+      if (road.Has("curb_max_pinion_rad")) {
+        road.Read("curb_max_pinion_rad", s.rig.rack.obstacle_max_rad);
+      }
+      road.Finish();
+      if (!(mu >= 0.0 && mu <= 2.0)) {
+        road.Fail("friction_coefficient", road.Child("friction_coefficient"),
+                  "must be in [0, 2] (1 = dry asphalt)");
+      }
+    }
+    s.vehicle.friction_coefficient = mu;
+    // The generator's mu follows the road unless the scenario gives the generator its own (a
+    // mis-estimated mu): feel.set.understeer.friction_coefficient.
+    const bool feel_mu_given =
+        HasPath(root, {"feel", "set", "understeer", "friction_coefficient"});
+    if (!feel_mu_given) s.feel.understeer.friction_coefficient = mu;
+    try {
+      s.vehicle.Validate();
+      s.rig.Validate();
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(file + ": road: " + e.what());
+    }
+    config::ValidateFeelParams(s.feel, file + ": road");
   }
   {  // driver
     const YAML::Node d = r.Child("driver");

@@ -103,7 +103,7 @@ TEST(Engine, ACurbStopsTheRackAndTheGeneratorFeelsIt) {
   const Scenario s = LoadScenario(Write("curb.yaml",
                                         "duration_s: 6\n"
                                         "vehicle: {speed_kmh: 20}\n"
-                                        "rig: {obstacle_max_rad: 1.0}\n"
+                                        "road: {curb_max_pinion_rad: 1.0}\n"
                                         "driver:\n"
                                         "  - {type: ramp, target_angle_rad: 3.0, rate_rads: 1.0}\n"));
   const Recording rec = RunToEnd(s);

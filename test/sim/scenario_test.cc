@@ -55,7 +55,7 @@ TEST(Scenario, ParamsFilesResolveRelativeToTheScenario) {
                        "feel: {params: " STEERFEEL_SOURCE_DIR "/config/feel/thesis.yaml,"
                        " features: [base_torque, friction_hysteresis],"
                        " set: {end_stop: {y_max_Nm: 7.0}}}\n"
-                       "rig: {obstacle_max_rad: 2.5}\n");
+                       "road: {curb_max_pinion_rad: 2.5}\n");
   const Scenario s = LoadScenario(f);
   EXPECT_EQ(s.vehicle.wheelbase_m, 2.872);
   EXPECT_EQ(s.feel.end_stop.y_max_Nm, 7.0);
@@ -116,6 +116,54 @@ TEST(Scenario, ErrorsNameFileLineAndField) {
   ExpectError(Write("trk.yaml", "driver:\n  - {type: path_following, track: nowhere.csv}\n"),
               {"trk.yaml:2", "driver[0].track"});
   ExpectError("/nonexistent/scenario.yaml", {"/nonexistent/scenario.yaml", "cannot open"});
+}
+
+TEST(Scenario, OneRoadMuForTheVehicleAndTheGenerator) {
+  const Scenario dry = LoadScenario(Write("dry.yaml", "duration_s: 1\n"));
+  EXPECT_EQ(dry.vehicle.friction_coefficient, 1.0);
+  EXPECT_EQ(dry.feel.understeer.friction_coefficient, 1.0);
+  // The feel params file says 1.0 (dry); the road says 0.3: both models take the road's.
+  const Scenario snow = LoadScenario(
+      Write("snow.yaml", "feel: {params: " STEERFEEL_SOURCE_DIR "/config/feel/thesis.yaml}\n"
+                         "road: {friction_coefficient: 0.3}\n"));
+  EXPECT_EQ(snow.vehicle.friction_coefficient, 0.3);
+  EXPECT_EQ(snow.feel.understeer.friction_coefficient, 0.3);
+  // A generator that assumes another mu than the road's (a mis-estimate) says so explicitly.
+  const Scenario wrong = LoadScenario(Write(
+      "wrong.yaml", "road: {friction_coefficient: 0.3}\n"
+                    "feel: {set: {understeer: {friction_coefficient: 1.0}}}\n"));
+  EXPECT_EQ(wrong.vehicle.friction_coefficient, 0.3);
+  EXPECT_EQ(wrong.feel.understeer.friction_coefficient, 1.0);
+}
+
+TEST(Scenario, RoadPropertiesGivenInTheirOldPlacesSayWhereTheyMoved) {
+  auto message = [](const std::string& file) {
+    try {
+      LoadScenario(file);
+    } catch (const config::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string mu = message(Write("old_mu.yaml", "vehicle:\n  friction_coefficient: 0.3\n"));
+  EXPECT_NE(mu.find("old_mu.yaml:2"), std::string::npos) << mu;
+  EXPECT_NE(mu.find("moved to road.friction_coefficient"), std::string::npos) << mu;
+  const std::string curb = message(Write("old_curb.yaml", "rig: {obstacle_max_rad: 2.0}\n"));
+  EXPECT_NE(curb.find("moved to road.curb_max_pinion_rad"), std::string::npos) << curb;
+  const std::string set = message(Write("old_set.yaml", "vehicle: {set: {friction_coefficient: 0.3}}\n"));
+  EXPECT_NE(set.find("road.friction_coefficient"), std::string::npos) << set;
+  const std::string bad = message(Write("bad_mu.yaml", "road: {friction_coefficient: 3}\n"));
+  EXPECT_NE(bad.find("road.friction_coefficient"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("[0, 2]"), std::string::npos) << bad;
+  const std::string unknown = message(Write("unknown.yaml", "road: {mu: 0.3}\n"));
+  EXPECT_NE(unknown.find("road.mu"), std::string::npos) << unknown;
+}
+
+TEST(Scenario, VehicleModelIsChecked) {
+  EXPECT_EQ(LoadScenario(Write("st.yaml", "vehicle: {model: single_track}\n")).vehicle_model,
+            "single_track");
+  EXPECT_THROW(LoadScenario(Write("ode.yaml", "vehicle: {model: magic_carpet}\n")),
+               config::ConfigError);
 }
 
 }  // namespace
