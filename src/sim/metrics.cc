@@ -1,12 +1,16 @@
 #include "steerfeel/sim/metrics.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 namespace steerfeel::sim {
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kWindowSlack_s = 1e-9;  // window ends are widened by this much
 
 std::string Trim(std::string s) {
   while (!s.empty() && s.front() == ' ') s.erase(s.begin());
@@ -20,30 +24,33 @@ int RequireColumn(const std::string& name, const std::string& expr) {
   return c;
 }
 
-// A column or the difference of two columns.
-struct Signal {
-  int a = -1, b = -1;
-  double operator()(const Recording& r, std::size_t row) const {
-    return b < 0 ? r.at(row, a) : r.at(row, a) - r.at(row, b);
+// Feeds every row of `rec`, in order, to `add` (one row buffer, reused).
+template <class AddRow>
+void ForEachRow(const Recording& rec, AddRow&& add) {
+  std::array<double, kColumnCount> row;
+  for (std::size_t r = 0; r < rec.rows(); ++r) {
+    for (std::size_t c = 0; c < kColumnCount; ++c) row[c] = rec.at(r, c);
+    add(row.data());
   }
-};
+}
 
-Signal ParseSignal(const std::string& text, const std::string& expr) {
-  Signal s;
-  const auto minus = text.find(" - ");
-  if (minus == std::string::npos) {
-    s.a = RequireColumn(Trim(text), expr);
-  } else {
-    s.a = RequireColumn(Trim(text.substr(0, minus)), expr);
-    s.b = RequireColumn(Trim(text.substr(minus + 3)), expr);
-  }
-  return s;
+// The verdict of `e` on a metric value.
+bool Passes(const Expectation& e, double v) {
+  if (std::isnan(v)) return false;
+  if (e.op == "<") return v < e.value;
+  if (e.op == "<=") return v <= e.value;
+  if (e.op == ">") return v > e.value;
+  if (e.op == ">=") return v >= e.value;
+  if (e.op == "between") return v >= e.value && v <= e.value2;
+  if (e.op == "near") return std::abs(v - e.value) <= e.value2;
+  return false;
 }
 
 }  // namespace
 
-double EvaluateMetric(const Recording& rec, const std::string& expression,
-                      std::optional<double> from_s, std::optional<double> to_s) {
+MetricAccumulator::MetricAccumulator(const std::string& expression, std::optional<double> from_s,
+                                     std::optional<double> to_s)
+    : expression_(expression), from_s_(from_s), to_s_(to_s) {
   const auto open = expression.find('('), close = expression.rfind(')');
   if (open == std::string::npos || close == std::string::npos || close < open) {
     throw std::invalid_argument("metric '" + expression + "': expected fn(column[, number])");
@@ -59,126 +66,251 @@ double EvaluateMetric(const Recording& rec, const std::string& expression,
     }
     args = args.substr(0, comma);
   }
-  const Signal sig = ParseSignal(args, expression);
+  if (const auto minus = args.find(" - "); minus == std::string::npos) {
+    a_ = RequireColumn(Trim(args), expression);
+  } else {
+    a_ = RequireColumn(Trim(args.substr(0, minus)), expression);
+    b_ = RequireColumn(Trim(args.substr(minus + 3)), expression);
+  }
 
-  std::size_t lo = 0, hi = rec.rows();
-  while (lo < hi && from_s && rec.at(lo, kTime) < *from_s - 1e-9) ++lo;
-  while (hi > lo && to_s && rec.at(hi - 1, kTime) > *to_s + 1e-9) --hi;
-  if (lo >= hi) throw std::invalid_argument("metric '" + expression + "': empty time window");
-
+  static const std::pair<const char*, Fn> kFunctions[] = {
+      {"final", Fn::kFinal},
+      {"initial", Fn::kInitial},
+      {"max", Fn::kMax},
+      {"min", Fn::kMin},
+      {"max_abs", Fn::kMaxAbs},
+      {"peak_to_peak", Fn::kPeakToPeak},
+      {"mean", Fn::kMean},
+      {"mean_abs", Fn::kMeanAbs},
+      {"rms", Fn::kRms},
+      {"std", Fn::kStd},
+      {"overshoot", Fn::kOvershoot},
+      {"settling_time", Fn::kSettlingTime},
+      {"reversal_dip", Fn::kReversalDip},
+      {"hysteresis", Fn::kHysteresis},
+      {"breakaway", Fn::kBreakaway},
+  };
+  const auto* f = std::find_if(std::begin(kFunctions), std::end(kFunctions),
+                               [&](const auto& p) { return fn == p.first; });
+  if (f == std::end(kFunctions)) {
+    throw std::invalid_argument("metric '" + expression + "': unknown function '" + fn + "'");
+  }
+  fn_ = f->second;
   auto need_param = [&](const char* what) {
     if (!param) throw std::invalid_argument("metric '" + expression + "': needs " + what);
     return *param;
   };
-  const double inf = std::numeric_limits<double>::infinity();
-  if (fn == "final") return sig(rec, hi - 1);
-  if (fn == "initial") return sig(rec, lo);
-  if (fn == "max" || fn == "min" || fn == "max_abs" || fn == "peak_to_peak") {
-    double mx = -inf, mn = inf, ma = 0;
-    for (std::size_t i = lo; i < hi; ++i) {
-      const double v = sig(rec, i);
-      mx = std::max(mx, v);
-      mn = std::min(mn, v);
-      ma = std::max(ma, std::abs(v));
-    }
-    return fn == "max" ? mx : fn == "min" ? mn : fn == "max_abs" ? ma : mx - mn;
+  if (fn_ == Fn::kSettlingTime) {
+    param_ = need_param("a band, e.g. settling_time(wheel_angle_rad, 0.05)");
+  } else if (fn_ == Fn::kBreakaway) {
+    param_ = need_param("a rate threshold, e.g. breakaway(driver_torque_Nm, 0.05)");
   }
-  if (fn == "mean" || fn == "mean_abs" || fn == "rms" || fn == "std") {
-    double s = 0, sa = 0, s2 = 0;
-    for (std::size_t i = lo; i < hi; ++i) {
-      const double v = sig(rec, i);
-      s += v;
-      sa += std::abs(v);
-      s2 += v * v;
-    }
-    const double n = static_cast<double>(hi - lo);
-    if (fn == "mean") return s / n;
-    if (fn == "mean_abs") return sa / n;
-    if (fn == "rms") return std::sqrt(s2 / n);
-    return std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n)));
+  mx_ = -kInf;
+  mn_ = kInf;
+  running_ = -kInf;
+}
+
+void MetricAccumulator::Add(const double* row) noexcept {
+  if (closed_) return;
+  const double t = row[kTime];
+  if (n_ == 0 && from_s_ && t < *from_s_ - kWindowSlack_s) return;  // not started yet
+  if (to_s_ && t > *to_s_ + kWindowSlack_s) {
+    closed_ = true;
+    return;
   }
-  if (fn == "overshoot") {
-    const double s0 = sig(rec, lo) >= 0 ? 1.0 : -1.0;
-    double o = 0;
-    for (std::size_t i = lo; i < hi; ++i) o = std::max(o, -s0 * sig(rec, i));
-    return o;
-  }
-  if (fn == "settling_time") {
-    const double band = need_param("a band, e.g. settling_time(wheel_angle_rad, 0.05)");
-    std::size_t last_out = lo;
-    bool ever_out = false;
-    for (std::size_t i = lo; i < hi; ++i) {
-      if (std::abs(sig(rec, i)) > band) {
-        last_out = i;
-        ever_out = true;
-      }
-    }
-    if (!ever_out) return 0.0;
-    if (last_out + 1 >= hi) return inf;  // still outside at the end
-    return rec.at(last_out + 1, kTime) - rec.at(lo, kTime);
-  }
-  if (fn == "reversal_dip") {
-    double dip = 0, running = -inf;
-    for (std::size_t i = lo; i < hi; ++i) {
-      const double a = rec.at(i, kWheelAngle), w = rec.at(i, kWheelRate);
-      if (a * w > 0) {
-        const double v = (a > 0 ? 1.0 : -1.0) * sig(rec, i);
-        running = std::max(running, v);
-        dip = std::max(dip, running - v);
+  const bool first = n_ == 0;
+  ++n_;
+  const double v = Signal(row);
+  switch (fn_) {
+    case Fn::kFinal:
+      last_ = v;
+      break;
+    case Fn::kInitial:
+      if (first) first_ = v;
+      break;
+    case Fn::kMax:
+    case Fn::kMin:
+    case Fn::kMaxAbs:
+    case Fn::kPeakToPeak:
+      mx_ = std::max(mx_, v);
+      mn_ = std::min(mn_, v);
+      ma_ = std::max(ma_, std::abs(v));
+      break;
+    case Fn::kMean:
+    case Fn::kMeanAbs:
+    case Fn::kRms:
+    case Fn::kStd:
+      s_ += v;
+      sa_ += std::abs(v);
+      s2_ += v * v;
+      break;
+    case Fn::kOvershoot:
+      if (first) sign0_ = v >= 0 ? 1.0 : -1.0;
+      o_ = std::max(o_, -sign0_ * v);
+      break;
+    case Fn::kSettlingTime:
+      if (first) t_first_ = t;
+      if (std::abs(v) > param_) {
+        ever_out_ = last_out_ = true;
       } else {
-        running = -inf;
+        if (last_out_) t_after_out_ = t;  // the first row back inside the band
+        last_out_ = false;
+      }
+      break;
+    case Fn::kReversalDip: {
+      const double a = row[kWheelAngle], w = row[kWheelRate];
+      if (a * w > 0) {
+        const double u = (a > 0 ? 1.0 : -1.0) * v;
+        running_ = std::max(running_, u);
+        dip_ = std::max(dip_, running_ - u);
+      } else {
+        running_ = -kInf;
+      }
+      break;
+    }
+    case Fn::kHysteresis: {
+      const double a1 = row[kWheelAngle];
+      if (!first) {
+        const double a0 = prev_angle_;
+        if (a0 < 0 && a1 >= 0) {
+          up_ += v;
+          ++nu_;
+        } else if (a0 > 0 && a1 <= 0) {
+          down_ += v;
+          ++nd_;
+        }
+      }
+      prev_angle_ = a1;
+      break;
+    }
+    case Fn::kBreakaway:
+      if (!moved_ && std::abs(row[kWheelRate]) > param_) {
+        moved_ = true;
+        breakaway_ = v;
+      }
+      break;
+  }
+}
+
+double MetricAccumulator::Value() const {
+  if (n_ == 0) throw std::invalid_argument("metric '" + expression_ + "': empty time window");
+  const double n = static_cast<double>(n_);
+  switch (fn_) {
+    case Fn::kFinal: return last_;
+    case Fn::kInitial: return first_;
+    case Fn::kMax: return mx_;
+    case Fn::kMin: return mn_;
+    case Fn::kMaxAbs: return ma_;
+    case Fn::kPeakToPeak: return mx_ - mn_;
+    case Fn::kMean: return s_ / n;
+    case Fn::kMeanAbs: return sa_ / n;
+    case Fn::kRms: return std::sqrt(s2_ / n);
+    case Fn::kStd: return std::sqrt(std::max(0.0, s2_ / n - (s_ / n) * (s_ / n)));
+    case Fn::kOvershoot: return o_;
+    case Fn::kSettlingTime:
+      if (!ever_out_) return 0.0;
+      if (last_out_) return kInf;  // still outside at the end
+      return t_after_out_ - t_first_;
+    case Fn::kReversalDip: return dip_;
+    case Fn::kHysteresis:
+      if (nu_ == 0 || nd_ == 0) {
+        throw std::invalid_argument("metric '" + expression_ + "': the wheel angle does not "
+                                    "cross 0 both ways in the window");
+      }
+      return up_ / nu_ - down_ / nd_;
+    case Fn::kBreakaway:
+      return moved_ ? breakaway_ : std::numeric_limits<double>::quiet_NaN();  // NaN: never moved
+  }
+  return std::numeric_limits<double>::quiet_NaN();  // unreachable: every Fn is handled above
+}
+
+const std::vector<std::string>& StandardMetricExpressions() {
+  static const std::vector<std::string> kExpressions = {
+      "final(wheel_angle_rad)",
+      "max_abs(wheel_angle_rad)",
+      "max_abs(wheel_rate_rads)",
+      "max_abs(ref_torque_Nm)",
+      "max_abs(driver_torque_Nm)",
+      "max_abs(estimated_torque_Nm - ref_torque_Nm)",
+      "mean(estimated_torque_Nm - ref_torque_Nm)",
+      "max_abs(pinion_ref_rad - pinion_angle_rad)",
+      "max_abs(lat_accel_mps2)",
+      "max_abs(yaw_rate_rads)",
+      "max_abs(rack_load_Nm)",
+  };
+  return kExpressions;
+}
+
+ExpectationSet::ExpectationSet(std::vector<Expectation> expectations,
+                               const std::vector<std::string>& metric_expressions) {
+  items_.reserve(expectations.size());
+  for (auto& e : expectations) {
+    Item item;
+    try {
+      item.metric.emplace(e.metric, e.from_s, e.to_s);
+    } catch (const std::invalid_argument& ex) {
+      item.error = ex.what();
+    }
+    item.expectation = std::move(e);
+    items_.push_back(std::move(item));
+  }
+  metrics_.reserve(metric_expressions.size());
+  for (const auto& m : metric_expressions) metrics_.emplace_back(m);
+}
+
+void ExpectationSet::Add(const double* row) noexcept {
+  for (auto& item : items_) {
+    if (item.metric) item.metric->Add(row);
+  }
+  for (auto& m : metrics_) m.Add(row);
+}
+
+void ExpectationSet::AddRows(const Recording& rec) {
+  ForEachRow(rec, [&](const double* row) { Add(row); });
+}
+
+std::vector<ExpectationResult> ExpectationSet::Results() const {
+  std::vector<ExpectationResult> results;
+  results.reserve(items_.size());
+  for (const auto& item : items_) {
+    ExpectationResult r;
+    r.expectation = item.expectation;
+    r.error = item.error;
+    if (item.metric) {
+      try {
+        r.value = item.metric->Value();
+      } catch (const std::invalid_argument& ex) {
+        r.error = ex.what();
       }
     }
-    return dip;
-  }
-  if (fn == "hysteresis") {
-    double up = 0, down = 0;
-    int nu = 0, nd = 0;
-    for (std::size_t i = lo + 1; i < hi; ++i) {
-      const double a0 = rec.at(i - 1, kWheelAngle), a1 = rec.at(i, kWheelAngle);
-      if (a0 < 0 && a1 >= 0) {
-        up += sig(rec, i);
-        ++nu;
-      } else if (a0 > 0 && a1 <= 0) {
-        down += sig(rec, i);
-        ++nd;
-      }
+    if (r.error.empty()) {
+      r.passed = Passes(r.expectation, r.value);
+    } else {
+      r.value = std::numeric_limits<double>::quiet_NaN();
     }
-    if (nu == 0 || nd == 0) {
-      throw std::invalid_argument("metric '" + expression + "': the wheel angle does not cross 0 "
-                                  "both ways in the window");
-    }
-    return up / nu - down / nd;
+    results.push_back(std::move(r));
   }
-  if (fn == "breakaway") {
-    const double thr = need_param("a rate threshold, e.g. breakaway(driver_torque_Nm, 0.05)");
-    for (std::size_t i = lo; i < hi; ++i) {
-      if (std::abs(rec.at(i, kWheelRate)) > thr) return sig(rec, i);
-    }
-    return std::numeric_limits<double>::quiet_NaN();  // never moved
-  }
-  throw std::invalid_argument("metric '" + expression + "': unknown function '" + fn + "'");
+  return results;
+}
+
+std::vector<std::pair<std::string, double>> ExpectationSet::Metrics() const {
+  std::vector<std::pair<std::string, double>> m;
+  m.reserve(metrics_.size());
+  for (const auto& acc : metrics_) m.emplace_back(acc.expression(), acc.Value());
+  return m;
+}
+
+double EvaluateMetric(const Recording& rec, const std::string& expression,
+                      std::optional<double> from_s, std::optional<double> to_s) {
+  MetricAccumulator acc(expression, from_s, to_s);
+  ForEachRow(rec, [&](const double* row) { acc.Add(row); });
+  return acc.Value();
 }
 
 ExpectationResult Check(const Recording& rec, const Expectation& e) {
-  ExpectationResult r;
-  r.expectation = e;
-  try {
-    r.value = EvaluateMetric(rec, e.metric, e.from_s, e.to_s);
-  } catch (const std::invalid_argument& ex) {
-    r.error = ex.what();
-    r.value = std::numeric_limits<double>::quiet_NaN();
-    return r;
-  }
-  const double v = r.value;
-  if (std::isnan(v)) return r;
-  if (e.op == "<") r.passed = v < e.value;
-  else if (e.op == "<=") r.passed = v <= e.value;
-  else if (e.op == ">") r.passed = v > e.value;
-  else if (e.op == ">=") r.passed = v >= e.value;
-  else if (e.op == "between") r.passed = v >= e.value && v <= e.value2;
-  else if (e.op == "near") r.passed = std::abs(v - e.value) <= e.value2;
-  return r;
+  ExpectationSet set({e});
+  set.AddRows(rec);
+  return set.Results().front();
 }
 
 }  // namespace steerfeel::sim

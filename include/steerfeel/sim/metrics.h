@@ -13,9 +13,47 @@
 //
 // where c is a column name or a difference "a - b" of two columns (e.g.
 // "estimated_torque_Nm - ref_torque_Nm").
+//
+// Single pass. Every metric is computed by a MetricAccumulator that sees the rows one at a time,
+// in recording order, and keeps a fixed handful of numbers (O(1) memory, no allocation in Add()),
+// so metrics can be computed while a run streams its rows to sinks and nothing grows with run
+// duration. EvaluateMetric() and Check() on an in-memory Recording feed its rows to the same
+// accumulators: there is one implementation.
+//
+// The window. Rows are assumed to come in non-decreasing time (as a run records them). With
+// t = row[kTime], the window is the contiguous run of rows that starts at the first row with
+// t >= from_s - 1e-9 (the first row if from_s is not given) and ends before the first later row
+// with t > to_s + 1e-9 (the last row if to_s is not given); rows after that are ignored. The
+// window is empty if no row starts it or the row that starts it already lies past to_s.
+// Let v_1 .. v_n be c on the n window rows, t_1 .. t_n their times, and a_i, w_i the wheel angle
+// and wheel rate on those rows. Then (sums in row order, i = 1 .. n):
+//
+//   final = v_n                    initial = v_1
+//   max = max v_i                  min = min v_i          max_abs = max |v_i|
+//   peak_to_peak = max - min
+//   mean = (sum v_i) / n           mean_abs = (sum |v_i|) / n     rms = sqrt((sum v_i^2) / n)
+//   std = sqrt(max(0, (sum v_i^2) / n - mean^2))   (population std, from the same three sums;
+//         this one-pass formula loses relative precision when |mean| >> std)
+//   overshoot = max(0, max_i -s*v_i) with s = +1 if v_1 >= 0 else -1
+//   settling_time(c, band): 0 if |v_i| <= band on every row; inf if |v_n| > band; otherwise
+//         t_{k+1} - t_1 where k is the last row with |v_k| > band
+//   reversal_dip: over each unbroken stretch of rows with a_i * w_i > 0 (turning outwards),
+//         the largest R_i - u_i with u_i = sign(a_i) * v_i and R_i the running maximum of u
+//         since the stretch began; 0 if there is no such row
+//   hysteresis = mean of v_i over up-crossings (a_{i-1} < 0 <= a_i) minus mean of v_i over
+//         down-crossings (a_{i-1} > 0 >= a_i), i = 2 .. n (pairs of rows both in the window);
+//         an error if there are no crossings one way or the other
+//   breakaway(c, rate) = v_i at the first window row with |w_i| > rate; NaN if none
+//
+// Errors (std::invalid_argument, message "metric '<expression>': ..."): a malformed expression,
+// an unknown function or column, or a missing second argument are found when the accumulator is
+// constructed; an empty window or a hysteresis without crossings both ways when Value() is
+// asked for.
 
+#include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "steerfeel/sim/engine.h"
@@ -23,10 +61,57 @@
 
 namespace steerfeel::sim {
 
-/// @throws std::invalid_argument for an unknown function or column, or an empty window.
-double EvaluateMetric(const Recording& rec, const std::string& expression,
-                      std::optional<double> from_s = std::nullopt,
-                      std::optional<double> to_s = std::nullopt);
+/// One metric over one window, computed one row at a time (see the file comment).
+class MetricAccumulator {
+ public:
+  /// Parses and validates `expression`.
+  /// @throws std::invalid_argument for a malformed expression or an unknown function or column.
+  explicit MetricAccumulator(const std::string& expression,
+                             std::optional<double> from_s = std::nullopt,
+                             std::optional<double> to_s = std::nullopt);
+
+  /// Takes the next row: kColumnCount doubles, row[kTime] the time. Never allocates or throws.
+  void Add(const double* row) noexcept;
+
+  /// The metric of the rows added so far.
+  /// @throws std::invalid_argument if the window is (so far) empty, or for a hysteresis without
+  /// zero crossings both ways.
+  double Value() const;
+
+  const std::string& expression() const { return expression_; }
+
+ private:
+  enum class Fn {
+    kFinal, kInitial, kMax, kMin, kMaxAbs, kPeakToPeak, kMean, kMeanAbs, kRms, kStd, kOvershoot,
+    kSettlingTime, kReversalDip, kHysteresis, kBreakaway
+  };
+  double Signal(const double* row) const {
+    return b_ < 0 ? row[a_] : row[a_] - row[b_];
+  }
+
+  std::string expression_;
+  Fn fn_ = Fn::kFinal;
+  int a_ = -1, b_ = -1;  // columns: c = row[a_] (- row[b_] if b_ >= 0)
+  double param_ = 0.0;   // band of settling_time, rate of breakaway
+  std::optional<double> from_s_, to_s_;
+
+  // Window state.
+  bool closed_ = false;  // a row past to_s was seen
+  std::size_t n_ = 0;    // rows in the window so far
+  // Per-function state (only the fields of fn_ are used).
+  double first_ = 0.0, last_ = 0.0;           // initial, final; overshoot's starting value
+  double mx_ = 0.0, mn_ = 0.0, ma_ = 0.0;     // max, min, max_abs
+  double s_ = 0.0, sa_ = 0.0, s2_ = 0.0;      // sums of v, |v|, v^2
+  double o_ = 0.0, sign0_ = 1.0;              // overshoot
+  double t_first_ = 0.0, t_after_out_ = 0.0;  // settling_time
+  bool ever_out_ = false, last_out_ = false;
+  double dip_ = 0.0, running_ = 0.0;          // reversal_dip
+  double prev_angle_ = 0.0;                   // hysteresis
+  double up_ = 0.0, down_ = 0.0;
+  int nu_ = 0, nd_ = 0;
+  bool moved_ = false;                        // breakaway
+  double breakaway_ = 0.0;
+};
 
 struct ExpectationResult {
   Expectation expectation;
@@ -35,6 +120,51 @@ struct ExpectationResult {
   std::string error;  // set if the metric could not be evaluated (then passed = false)
 };
 
+/// The expressions of the standard metrics every run reports (summary.json "metrics").
+const std::vector<std::string>& StandardMetricExpressions();
+
+/// A scenario's expectations plus extra metric expressions (e.g. StandardMetricExpressions()),
+/// all computed in one pass over the rows.
+class ExpectationSet {
+ public:
+  /// An expectation whose metric is invalid is kept and reported by Results() with its error
+  /// set (never an exception).
+  /// @throws std::invalid_argument if one of `metric_expressions` is invalid.
+  explicit ExpectationSet(std::vector<Expectation> expectations,
+                          const std::vector<std::string>& metric_expressions = {});
+
+  /// Takes the next row (kColumnCount doubles) for every expectation and metric.
+  /// Never allocates or throws.
+  void Add(const double* row) noexcept;
+  /// Add() of every row of `rec`, in order.
+  void AddRows(const Recording& rec);
+
+  /// One result per expectation, in order: the metric value, the verdict, or an error (an
+  /// invalid expression, an empty window, ...; then value = NaN and passed = false). A NaN value
+  /// (e.g. breakaway never reached) never passes.
+  std::vector<ExpectationResult> Results() const;
+
+  /// (expression, value) of every metric expression, in order.
+  /// @throws std::invalid_argument if a metric's window is empty.
+  std::vector<std::pair<std::string, double>> Metrics() const;
+
+ private:
+  struct Item {
+    Expectation expectation;
+    std::optional<MetricAccumulator> metric;  // empty if the expression is invalid
+    std::string error;                        // why it is invalid
+  };
+  std::vector<Item> items_;
+  std::vector<MetricAccumulator> metrics_;
+};
+
+/// The metric over the rows of `rec` (a MetricAccumulator fed every row).
+/// @throws std::invalid_argument for an unknown function or column, or an empty window.
+double EvaluateMetric(const Recording& rec, const std::string& expression,
+                      std::optional<double> from_s = std::nullopt,
+                      std::optional<double> to_s = std::nullopt);
+
+/// One expectation over the rows of `rec` (an ExpectationSet of one).
 ExpectationResult Check(const Recording& rec, const Expectation& e);
 
 }  // namespace steerfeel::sim
