@@ -76,17 +76,9 @@ void WriteCurveCsv(const Scenario& sc, const Recording& rec, const std::string& 
 }  // namespace
 
 std::vector<std::pair<std::string, double>> StandardMetrics(const Recording& rec) {
-  static const char* kExprs[] = {
-      "final(wheel_angle_rad)",        "max_abs(wheel_angle_rad)",
-      "max_abs(wheel_rate_rads)",      "max_abs(ref_torque_Nm)",
-      "max_abs(driver_torque_Nm)",     "max_abs(estimated_torque_Nm - ref_torque_Nm)",
-      "mean(estimated_torque_Nm - ref_torque_Nm)", "max_abs(pinion_ref_rad - pinion_angle_rad)",
-      "max_abs(lat_accel_mps2)",       "max_abs(yaw_rate_rads)",
-      "max_abs(rack_load_Nm)",
-  };
-  std::vector<std::pair<std::string, double>> m;
-  for (const char* e : kExprs) m.emplace_back(e, EvaluateMetric(rec, e));
-  return m;
+  ExpectationSet set({}, StandardMetricExpressions());
+  set.AddRows(rec);
+  return set.Metrics();
 }
 
 std::string SummaryJson(const Scenario& sc, const RunResult& r) {
