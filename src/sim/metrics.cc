@@ -139,11 +139,17 @@ void MetricAccumulator::Add(const double* row) noexcept {
     case Fn::kMean:
     case Fn::kMeanAbs:
     case Fn::kRms:
-    case Fn::kStd:
       s_ += v;
       sa_ += std::abs(v);
       s2_ += v * v;
       break;
+    case Fn::kStd: {
+      // Welford's update: the running mean and the sum of squared deviations from it.
+      const double delta = v - mean_;
+      mean_ += delta / static_cast<double>(n_);
+      m2_ += delta * (v - mean_);
+      break;
+    }
     case Fn::kOvershoot:
       if (first) sign0_ = v >= 0 ? 1.0 : -1.0;
       o_ = std::max(o_, -sign0_ * v);
@@ -205,7 +211,7 @@ double MetricAccumulator::Value() const {
     case Fn::kMean: return s_ / n;
     case Fn::kMeanAbs: return sa_ / n;
     case Fn::kRms: return std::sqrt(s2_ / n);
-    case Fn::kStd: return std::sqrt(std::max(0.0, s2_ / n - (s_ / n) * (s_ / n)));
+    case Fn::kStd: return std::sqrt(m2_ / n);
     case Fn::kOvershoot: return o_;
     case Fn::kSettlingTime:
       if (!ever_out_) return 0.0;

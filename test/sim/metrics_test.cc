@@ -180,6 +180,11 @@ TEST(MetricAccumulator, StatisticsRowByRow) {
   EXPECT_EQ(Stream(rows, "mean_abs(wheel_angle_rad)"), 4.0);  // 16 / 4
   EXPECT_DOUBLE_EQ(Stream(rows, "rms(wheel_angle_rad)"), std::sqrt(21.0));  // sqrt(84 / 4)
   EXPECT_DOUBLE_EQ(Stream(rows, "std(wheel_angle_rad)"), std::sqrt(20.0));  // sqrt(21 - 1^2)
+  // std keeps its precision on a large offset: 1e8 + 1, 1e8 + 3 -> mean 1e8 + 2, std 1 (the
+  // formula sqrt(sum v^2 / n - mean^2) gives 0 here: v^2 ~ 1e16 has a rounding step of 2).
+  EXPECT_EQ(Stream(Angles({1e8 + 1, 1e8 + 3}), "std(wheel_angle_rad)"), 1.0);
+  // and is 0 for a constant signal.
+  EXPECT_EQ(Stream(Angles(std::vector<double>(1000, 1.13)), "std(wheel_angle_rad)"), 0.0);
   // max_abs of all-negative values is the largest magnitude, not 0 or the max.
   EXPECT_EQ(Stream(Angles({-3, -0.5}), "max_abs(wheel_angle_rad)"), 3.0);
 }

@@ -32,8 +32,10 @@
 //   max = max v_i                  min = min v_i          max_abs = max |v_i|
 //   peak_to_peak = max - min
 //   mean = (sum v_i) / n           mean_abs = (sum |v_i|) / n     rms = sqrt((sum v_i^2) / n)
-//   std = sqrt(max(0, (sum v_i^2) / n - mean^2))   (population std, from the same three sums;
-//         this one-pass formula loses relative precision when |mean| >> std)
+//   std = sqrt(M_n / n), the population standard deviation, with Welford's one-pass update
+//         m_i = m_{i-1} + (v_i - m_{i-1}) / i,  M_i = M_{i-1} + (v_i - m_{i-1}) * (v_i - m_i)
+//         (m_0 = M_0 = 0). Unlike sqrt(sum v_i^2 / n - mean^2) it keeps its precision when
+//         |mean| >> std, e.g. exactly 0 for a constant signal.
 //   overshoot = max(0, max_i -s*v_i) with s = +1 if v_1 >= 0 else -1
 //   settling_time(c, band): 0 if |v_i| <= band on every row; inf if |v_n| > band; otherwise
 //         t_{k+1} - t_1 where k is the last row with |v_k| > band
@@ -102,6 +104,7 @@ class MetricAccumulator {
   double first_ = 0.0, last_ = 0.0;           // initial, final; overshoot's starting value
   double mx_ = 0.0, mn_ = 0.0, ma_ = 0.0;     // max, min, max_abs
   double s_ = 0.0, sa_ = 0.0, s2_ = 0.0;      // sums of v, |v|, v^2
+  double mean_ = 0.0, m2_ = 0.0;              // std: Welford's running mean and M
   double o_ = 0.0, sign0_ = 1.0;              // overshoot
   double t_first_ = 0.0, t_after_out_ = 0.0;  // settling_time
   bool ever_out_ = false, last_out_ = false;
