@@ -45,36 +45,66 @@ std::string JsonNumber(double v) {
   return b;
 }
 
-void WriteCurveCsv(const Scenario& sc, const Recording& rec, const std::string& path) {
-  // The static map at each distinct speed the run spends time at (rounded to 0.1 km/h), over
-  // the angle range the run covers plus a margin, at rate 0.
-  std::set<long> speeds_dkmh;
-  double lo = 0, hi = 0;
-  for (std::size_t i = 0; i < rec.rows(); i += std::max<std::size_t>(1, rec.rows() / 50)) {
-    speeds_dkmh.insert(std::lround(rec.at(i, kSpeed) * 36.0));
+// What curve.csv needs of a run, gathered row by row: the speeds it spends time at (every
+// rows/50-th row, rounded to 0.1 km/h) and the range of pinion references it covers.
+class CurveSpan final : public RecordSink {
+ public:
+  explicit CurveSpan(std::int64_t rows_total)
+      : stride_(std::max<std::int64_t>(1, rows_total / 50)) {}
+  void Write(const double* row) override {
+    if (row_ % stride_ == 0) speeds_dkmh_.insert(std::lround(row[kSpeed] * 36.0));
+    lo_ = std::min(lo_, row[kPinionRef]);
+    hi_ = std::max(hi_, row[kPinionRef]);
+    ++row_;
   }
-  for (std::size_t i = 0; i < rec.rows(); ++i) {
-    lo = std::min(lo, rec.at(i, kPinionRef));
-    hi = std::max(hi, rec.at(i, kPinionRef));
-  }
-  if (speeds_dkmh.size() > 6) speeds_dkmh = {*speeds_dkmh.begin(), *speeds_dkmh.rbegin()};
-  lo -= 0.5;
-  hi += 0.5;
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot write");
-  f << "speed_kmh,angle_rad,rate_rads,torque_Nm\n";
-  const int n = 400;
-  char b[96];
-  for (long s : speeds_dkmh) {
-    const double v_kmh = s / 10.0;
-    for (int i = 0; i <= n; ++i) {
-      const double x = lo + (hi - lo) * i / n;
-      const feel::FeelOutput o = feel::EvaluateStaticPoint(sc.feel, x, 0.0, v_kmh / 3.6, sc.dt_s);
-      std::snprintf(b, sizeof b, "%.4g,%.8g,0,%.8g\n", v_kmh, x, o.torque_request_Nm);
-      f << b;
+  // The static map at each distinct speed (at most 6, else the lowest and the highest), over
+  // the angle range plus a margin, at rate 0. Written to PATH.partial, renamed into place.
+  void WriteCsv(const Scenario& sc, const std::string& path) const {
+    std::set<long> speeds = speeds_dkmh_;
+    if (speeds.size() > 6) speeds = {*speeds.begin(), *speeds.rbegin()};
+    const double lo = lo_ - 0.5, hi = hi_ + 0.5;
+    const std::string partial = path + ".partial";
+    {
+      std::ofstream f(partial);
+      if (!f) throw std::runtime_error(partial + ": cannot create");
+      f << "speed_kmh,angle_rad,rate_rads,torque_Nm\n";
+      const int n = 400;
+      char b[96];
+      for (long sp : speeds) {
+        const double v_kmh = sp / 10.0;
+        for (int i = 0; i <= n; ++i) {
+          const double x = lo + (hi - lo) * i / n;
+          const feel::FeelOutput o =
+              feel::EvaluateStaticPoint(sc.feel, x, 0.0, v_kmh / 3.6, sc.dt_s);
+          std::snprintf(b, sizeof b, "%.4g,%.8g,0,%.8g\n", v_kmh, x, o.torque_request_Nm);
+          f << b;
+        }
+      }
+      f.close();
+      if (!f) {
+        std::filesystem::remove(partial);
+        throw std::runtime_error(path + ": write failed");
+      }
     }
+    std::filesystem::rename(partial, path);
   }
-}
+
+ private:
+  std::int64_t stride_;
+  std::int64_t row_ = 0;
+  std::set<long> speeds_dkmh_;
+  double lo_ = 0.0, hi_ = 0.0;
+};
+
+// Feeds every record to the expectations and the standard metrics (single pass, O(1) memory).
+class ExpectationSink final : public RecordSink {
+ public:
+  explicit ExpectationSink(ExpectationSet& set) : set_(set) {}
+  void Write(const double* row) override { set_.Add(row); }
+
+ private:
+  ExpectationSet& set_;
+};
 
 }  // namespace
 
@@ -138,7 +168,16 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
   r.out_dir = (std::filesystem::path(out_root) / sc.name).string();
   try {
     const double t0 = opt.wall_clock ? opt.wall_clock() : 0.0;
-    Simulation sim(sc);
+    // Memory does not grow with the run: records stream to run.csv and to single-pass
+    // metrics; nothing keeps them.
+    Simulation::Options so;
+    so.record_in_memory = false;
+    Simulation sim(sc, so);
+    ExpectationSet checks(sc.expect, StandardMetricExpressions());
+    ExpectationSink check_sink(checks);
+    sim.AddSink(&check_sink);
+    CurveSpan span(sim.rows_total());
+    sim.AddSink(&span);
     std::unique_ptr<CsvSink> csv;
     if (opt.write_files) {
       std::filesystem::create_directories(r.out_dir);
@@ -167,16 +206,11 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
       }
       r.fault = "fault at t = " + std::to_string(health.first_fault_tick() * sc.dt_s) + " s: " + bits;
     }
-    const Recording& rec = sim.recording();
     r.passed = !health.faulted();
-    for (const auto& e : sc.expect) {
-      r.expectations.push_back(Check(rec, e));
-      r.passed = r.passed && r.expectations.back().passed;
-    }
-    r.metrics = StandardMetrics(rec);
-    if (opt.write_files) {
-      WriteCurveCsv(sc, rec, r.out_dir + "/curve.csv");
-    }
+    r.expectations = checks.Results();
+    for (const auto& x : r.expectations) r.passed = r.passed && x.passed;
+    r.metrics = checks.Metrics();
+    if (opt.write_files) span.WriteCsv(sc, r.out_dir + "/curve.csv");
   } catch (const std::exception& e) {
     r.error = e.what();
     r.passed = false;
