@@ -1,4 +1,5 @@
-# Layers, bottom up (see DESIGN.md): feel, plant -> config (YAML) -> sim.
+# Layers, bottom up (see DESIGN.md): version; feel, plant -> config (YAML) -> sim.
+add_subdirectory(version)
 add_subdirectory(feel)
 add_subdirectory(plant)
 add_subdirectory(config)
