@@ -1,14 +1,22 @@
 # Thin executables: parse arguments, wire layers, run.
-add_executable(steerfeel-curve steerfeel_curve.cc)
-target_link_libraries(steerfeel-curve PRIVATE steerfeel_feel steerfeel_config steerfeel_options)
-target_compile_definitions(steerfeel-curve PRIVATE
+# Every app links steerfeel_app_common: CLI11 (app_common.h: --help, --version, usage errors and
+# exit codes the same way in every app), the version library, the tool paths (tool_paths.h)
+# and the project's warning flags.
+find_package(CLI11 CONFIG REQUIRED)
+add_library(steerfeel_app_common INTERFACE)
+target_include_directories(steerfeel_app_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(steerfeel_app_common INTERFACE CLI11::CLI11 steerfeel_version
+                      steerfeel_options)
+target_compile_definitions(steerfeel_app_common INTERFACE
   STEERFEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STEERFEEL_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
-install(TARGETS steerfeel-curve)
 
-add_executable(steerfeel-sim steerfeel_sim.cc)
-target_link_libraries(steerfeel-sim PRIVATE steerfeel_sim steerfeel_options Threads::Threads)
-target_compile_definitions(steerfeel-sim PRIVATE
-  STEERFEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  STEERFEEL_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
-install(TARGETS steerfeel-sim)
+# steerfeel_add_app(NAME SOURCE LIBRARIES...): one app, installed.
+function(steerfeel_add_app name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE steerfeel_app_common ${ARGN})
+  install(TARGETS ${name})
+endfunction()
+
+steerfeel_add_app(steerfeel-curve steerfeel_curve.cc steerfeel_feel steerfeel_config)
+steerfeel_add_app(steerfeel-sim steerfeel_sim.cc steerfeel_sim Threads::Threads)

@@ -12,25 +12,18 @@
 #include <string>
 #include <vector>
 
+#include "app_common.h"
 #include "tool_paths.h"
 #include "steerfeel/config/feel_yaml.h"
 #include "steerfeel/feel/curve.h"
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: steerfeel-curve [--params FILE] [--features LIST] --speeds-kmh V1,V2,...\n"
-    "                       --angles-rad START:STOP:STEP [--rate-rads R] [--plot FILE.png]\n"
-    "  Prints CSV: speed_kmh,angle_rad,rate_rads,torque_Nm,<feature>_Nm...\n"
-    "  --params FILE    feel parameter YAML (default: built-in thesis values)\n"
-    "  --features LIST  comma-separated feature names, 'all' or 'default' (default: the file's)\n"
-    "  --rate-rads R    pinion rate of every point (default 0)\n"
-    "  --plot FILE.png  also draw a Fig. 4.5-style torque map with tools/plot_curve.py\n";
+steerfeel::apps::App app("steerfeel-curve",
+                         "Prints the generator's static torque map as CSV:\n"
+                         "speed_kmh,angle_rad,rate_rads,torque_Nm,<feature>_Nm...");
 
-[[noreturn]] void UsageError(const std::string& msg) {
-  std::cerr << "steerfeel-curve: " << msg << "\n" << kUsage;
-  std::exit(2);
-}
+[[noreturn]] void UsageError(const std::string& msg) { app.UsageError(msg); }
 
 double ParseNumber(const std::string& s, const std::string& what) {
   std::size_t used = 0;
@@ -77,25 +70,25 @@ using steerfeel::apps::ToolsDir;
 
 int main(int argc, char** argv) {
   using namespace steerfeel;
-  std::string params_file, features, plot, speeds_arg, angles_arg;
-  double rate = 0.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) UsageError(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--params") params_file = value();
-    else if (a == "--features") features = value();
-    else if (a == "--speeds-kmh") speeds_arg = value();
-    else if (a == "--angles-rad") angles_arg = value();
-    else if (a == "--rate-rads") rate = ParseNumber(value(), "--rate-rads");
-    else if (a == "--plot") plot = value();
-    else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
-    else UsageError("unknown argument '" + a + "'");
-  }
-  if (speeds_arg.empty()) UsageError("--speeds-kmh is required");
-  if (angles_arg.empty()) UsageError("--angles-rad is required");
+  std::string params_file, features, plot, speeds_arg, angles_arg, rate_arg = "0";
+  CLI::App& cli = app.cli();
+  cli.add_option("--params", params_file, "feel parameter YAML (default: built-in thesis values)")
+      ->type_name("FILE");
+  cli.add_option("--features", features,
+                 "comma-separated feature names, 'all' or 'default' (default: the file's)")
+      ->type_name("LIST");
+  cli.add_option("--speeds-kmh", speeds_arg, "vehicle speeds, comma-separated")
+      ->type_name("V1,V2,...")->required();
+  cli.add_option("--angles-rad", angles_arg, "pinion angles from START to STOP in steps of STEP")
+      ->type_name("START:STOP:STEP")->required();
+  cli.add_option("--rate-rads", rate_arg, "pinion rate of every point (default 0)")
+      ->type_name("R");
+  cli.add_option("--plot", plot, "also draw a Fig. 4.5-style torque map with tools/plot_curve.py")
+      ->type_name("FILE.png");
+  cli.footer("Exit status: 0 done, 1 a bad parameter file or feature list, or plotting failed,\n"
+             "2 bad usage.");
+  if (auto rc = app.Parse(argc, argv)) return *rc;
+  const double rate = ParseNumber(rate_arg, "--rate-rads");
   const std::vector<double> speeds = ParseList(speeds_arg, "--speeds-kmh");
   const std::vector<double> angles = ParseRange(angles_arg);
 
@@ -105,8 +98,8 @@ int main(int argc, char** argv) {
     if (!features.empty()) params.features = feel::FeatureSet::Parse(features);
     feel::Validate(params);
   } catch (const std::exception& e) {
-    std::cerr << "steerfeel-curve: " << e.what() << "\n";
-    return 1;
+    app.Error(e.what());
+    return apps::kExitFailed;
   }
 
   std::ostringstream csv;
@@ -127,18 +120,31 @@ int main(int argc, char** argv) {
     }
   }
   std::cout << csv.str();
+  if (!std::cout.flush()) {
+    app.Error("cannot write the CSV to standard output");
+    return apps::kExitFailed;
+  }
 
   if (!plot.empty()) {
     const std::string tmp = plot + ".csv";
-    std::ofstream(tmp) << csv.str();
+    {
+      std::ofstream f(tmp);
+      f << csv.str();
+      f.close();
+      if (!f) {
+        app.Error(tmp + ": cannot write the plot's input CSV");
+        std::filesystem::remove(tmp);
+        return apps::kExitFailed;
+      }
+    }
     const std::string cmd = "\"" + Python() + "\" \"" + ToolsDir() + "/plot_curve.py\" \"" + tmp +
                             "\" -o \"" + plot + "\" --title \"Reference torque map (" + params.features.ToString() + ")\"";
     const int rc = std::system(cmd.c_str());
     std::filesystem::remove(tmp);
     if (rc != 0) {
-      std::cerr << "steerfeel-curve: plotting failed (" << cmd << ")\n";
-      return 1;
+      app.Error("plotting failed (" + cmd + ")");
+      return apps::kExitFailed;
     }
   }
-  return 0;
+  return apps::kExitOk;
 }

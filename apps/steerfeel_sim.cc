@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "app_common.h"
 #include "tool_paths.h"
 #include "steerfeel/config/yaml_util.h"
 #include "steerfeel/sim/runner.h"
@@ -24,22 +25,6 @@
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr const char* kUsage =
-    "usage: steerfeel-sim FILE_OR_DIR... -o OUT [--set key=value]... [--jobs N] [--no-plots]\n"
-    "  Runs each scenario (a folder: every *.yaml in it, sorted), checks its expect: block,\n"
-    "  writes OUT/NAME/run.csv, curve.csv, summary.json and plots, and OUT/index.html.\n"
-    "  --set key=value  override a scenario field (dotted path, value in YAML), e.g.\n"
-    "                   --set vehicle.speed_kmh=60 --set feel.features=all\n"
-    "  --jobs N         run N scenarios in parallel (default: number of cores)\n"
-    "  --no-plots       skip the PNG plots and index.html (no Python needed)\n"
-    "  Exit status: 0 all expectations hold, 1 an expectation failed or a run failed,\n"
-    "  2 bad usage or a bad scenario file.\n";
-
-[[noreturn]] void UsageError(const std::string& msg) {
-  std::cerr << "steerfeel-sim: " << msg << "\n" << kUsage;
-  std::exit(2);
-}
 
 double WallSeconds() {
   using clock = std::chrono::steady_clock;
@@ -53,31 +38,29 @@ using steerfeel::apps::ToolsDir;
 
 int main(int argc, char** argv) {
   using namespace steerfeel;
+  apps::App app("steerfeel-sim",
+                 "Runs each scenario (a folder: every *.yaml in it, sorted), checks its expect:\n"
+                 "block, writes OUT/NAME/run.csv, curve.csv, summary.json and plots, and\n"
+                 "OUT/index.html.");
   std::vector<std::string> inputs, overrides;
   std::string out;
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
-  bool plots = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) UsageError(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "-o" || a == "--out") out = value();
-    else if (a == "--set") overrides.push_back(value());
-    else if (a == "--jobs" || a == "-j") {
-      const std::string v = value();
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (*end || n < 1 || n > 256) UsageError("--jobs: '" + v + "' is not a number in 1..256");
-      jobs = static_cast<unsigned>(n);
-    } else if (a == "--no-plots") plots = false;
-    else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
-    else if (!a.empty() && a[0] == '-') UsageError("unknown option '" + a + "'");
-    else inputs.push_back(a);
-  }
-  if (inputs.empty()) UsageError("no scenario file or folder given");
-  if (out.empty()) UsageError("-o OUT is required");
+  bool no_plots = false;
+  CLI::App& cli = app.cli();
+  cli.add_option("FILE_OR_DIR", inputs, "scenario files, or folders of them")->required();
+  cli.add_option("-o,--out", out, "output folder (created if missing)")
+      ->type_name("OUT")->required();
+  cli.add_option("--set", overrides,
+                 "override a scenario field (dotted path, value in YAML), e.g.\n"
+                 "--set vehicle.speed_kmh=60 --set feel.features=all")
+      ->type_name("KEY=VALUE")->allow_extra_args(false)->take_all();
+  cli.add_option("-j,--jobs", jobs, "run N scenarios in parallel (default: number of cores)")
+      ->type_name("N")->check(CLI::Range(1u, 256u));
+  cli.add_flag("--no-plots", no_plots, "skip the PNG plots and index.html (no Python needed)");
+  cli.footer("Exit status: 0 all expectations hold, 1 an expectation failed or a run failed,\n"
+             "2 bad usage or a bad scenario file.");
+  if (auto rc = app.Parse(argc, argv)) return *rc;
+  const bool plots = !no_plots;
 
   // Collect files; load (and so validate) every scenario before running any.
   std::vector<std::string> files;
@@ -88,12 +71,12 @@ int main(int argc, char** argv) {
         if (e.is_regular_file() && e.path().extension() == ".yaml") found.push_back(e.path());
       }
       std::sort(found.begin(), found.end());
-      if (found.empty()) UsageError(in + ": no *.yaml scenario files");
+      if (found.empty()) app.UsageError(in + ": no *.yaml scenario files");
       files.insert(files.end(), found.begin(), found.end());
     } else if (fs::exists(in)) {
       files.push_back(in);
     } else {
-      UsageError(in + ": no such file or folder");
+      app.UsageError(in + ": no such file or folder");
     }
   }
   std::vector<sim::Scenario> scenarios;
@@ -101,16 +84,16 @@ int main(int argc, char** argv) {
     try {
       scenarios.push_back(sim::LoadScenario(f, overrides));
     } catch (const std::exception& e) {
-      std::cerr << "steerfeel-sim: " << e.what() << "\n";
-      return 2;
+      app.Error(e.what());
+      return apps::kExitUsage;
     }
   }
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (scenarios[i].name == scenarios[j].name) {
-        std::cerr << "steerfeel-sim: " << scenarios[i].file << ": scenario name '"
-                  << scenarios[i].name << "' is also used by " << scenarios[j].file << "\n";
-        return 2;
+        app.Error(scenarios[i].file + ": scenario name '" + scenarios[i].name +
+                  "' is also used by " + scenarios[j].file);
+        return apps::kExitUsage;
       }
     }
   }
@@ -118,10 +101,9 @@ int main(int argc, char** argv) {
     std::error_code ec;
     fs::create_directories(out, ec);
     if (ec || !fs::is_directory(out)) {
-      std::cerr << "steerfeel-sim: -o " << out << ": cannot create the output folder"
-                << (ec ? " (" + ec.message() + ")" : std::string(" (a file of that name exists)"))
-                << "\n";
-      return 2;
+      app.Error("-o " + out + ": cannot create the output folder" +
+                (ec ? " (" + ec.message() + ")" : std::string(" (a file of that name exists)")));
+      return apps::kExitUsage;
     }
   }
 
@@ -190,15 +172,19 @@ int main(int argc, char** argv) {
                 r.wall_time_s > 0 ? r.duration_s / r.wall_time_s : 0.0, why.c_str());
   }
   std::printf("%zu passed, %d failed\n", results.size() - failed, failed);
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    app.Error("cannot write the results table to standard output");
+    return apps::kExitFailed;
+  }
 
   if (plots) {
     const std::string cmd = "\"" + Python() + "\" \"" + ToolsDir() + "/report.py\" \"" + out +
                             "\" --plots > /dev/null";
     if (std::system(cmd.c_str()) != 0) {
-      std::cerr << "steerfeel-sim: the report failed (" << cmd << ")\n";
-      return 1;
+      app.Error("the report failed (" + cmd + ")");
+      return apps::kExitFailed;
     }
     std::printf("report: %s/index.html\n", out.c_str());
   }
-  return failed ? 1 : 0;
+  return failed ? apps::kExitFailed : apps::kExitOk;
 }

@@ -12,6 +12,9 @@ import sys
 import tempfile
 import unittest
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common_cli  # noqa: E402
+
 EXE = sys.argv[1] if len(sys.argv) > 1 else "steerfeel-curve"
 SRC = sys.argv[2] if len(sys.argv) > 2 else "."
 
@@ -68,7 +71,11 @@ def run(*args, check=True):
     return r
 
 
-class CurveTool(unittest.TestCase):
+class CurveTool(common_cli.CommonCli, unittest.TestCase):
+    EXE, SRC, PROGRAM = EXE, SRC, "steerfeel-curve"
+    VALID_ARGS = ("--speeds-kmh", "30", "--angles-rad", "0:1:1")
+    VALUE_OPTION = "--rate-rads"  # given last, without its value
+
     def rows(self, *args):
         out = run(*args).stdout
         return list(csv.DictReader(io.StringIO(out)))

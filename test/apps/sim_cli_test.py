@@ -9,6 +9,9 @@ import sys
 import tempfile
 import unittest
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common_cli  # noqa: E402
+
 EXE = sys.argv[1] if len(sys.argv) > 1 else "steerfeel-sim"
 SRC = sys.argv[2] if len(sys.argv) > 2 else "."
 
@@ -36,7 +39,15 @@ def run(*args):
     return subprocess.run([EXE, *args], capture_output=True, text=True)
 
 
-class SimTool(unittest.TestCase):
+class SimTool(common_cli.CommonCli, unittest.TestCase):
+    EXE, SRC, PROGRAM = EXE, SRC, "steerfeel-sim"
+    VALUE_OPTION = "--jobs"  # given last, without its value
+
+    @property
+    def VALID_ARGS(self):
+        ok = self.write("ok.yaml", SCENARIO.format(name="ok", op="above"))
+        return (ok, "-o", os.path.join(self.d, "out"), "--no-plots")
+
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
         self.d = self.tmp.name
@@ -105,6 +116,10 @@ class SimTool(unittest.TestCase):
         r = run(ok, "-o", f)
         self.assertEqual(r.returncode, 2)
         self.assertIn("cannot create the output folder", r.stderr)
+        for jobs in ("0", "257", "two"):
+            r = run(ok, "-o", self.d, "--jobs", jobs)
+            self.assertEqual(r.returncode, 2, jobs)
+            self.assertIn("--jobs", r.stderr)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,131 @@
+#pragma once
+// What every steerfeel app shares, so each gets --help, --version and usage errors the same way:
+//   - App: a CLI11 parser with --version ("NAME 0.1.0 (commit 4b7a14f, dirty)"), help on
+//     -h/--help (stdout, exit 0), and errors as "NAME: message" plus a hint (stderr, exit 2);
+//   - the facts about a run that library code may not look up itself: the command line
+//     (shell-quoted), the UTC date and the host name.
+//
+// Exit status of every app: kExitOk 0 success, kExitFailed 1 a run or an expectation failed,
+// kExitUsage 2 bad usage (a bad option or value; for steerfeel-sim also a bad scenario file).
+//
+// A new app:
+//   steerfeel::apps::App app("steerfeel-foo", "What it does.");
+//   app.cli().add_option("--bar", bar, "what bar means")->required();
+//   if (auto rc = app.Parse(argc, argv)) return *rc;
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "steerfeel/version.h"
+
+namespace steerfeel::apps {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailed = 1;
+inline constexpr int kExitUsage = 2;
+
+/// "steerfeel-sim 0.1.0 (commit 4b7a14f, dirty)"; "(commit unknown)" when built outside git.
+inline std::string VersionLine(const std::string& program) {
+  const std::string commit = GitCommit();
+  std::string s = program + " " + VersionString() + " (commit ";
+  if (commit.empty()) return s + "unknown)";
+  return s + commit + (GitDirty() ? ", dirty)" : ")");
+}
+
+/// One argument quoted for a POSIX shell where needed: as is when it holds only characters no
+/// shell treats specially, else in single quotes (a ' inside becomes '\'').
+inline std::string ShellQuote(const std::string& arg) {
+  const bool plain = !arg.empty() && arg.find_first_not_of(
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_@%+=:,./-") == std::string::npos;
+  if (plain) return arg;
+  std::string q = "'";
+  for (char c : arg) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// argv joined by spaces, each argument shell-quoted where needed.
+inline std::string CommandLine(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + ShellQuote(argv[i]);
+  return s;
+}
+
+/// The current UTC time as ISO 8601, e.g. "2026-12-15T21:04:05Z"; "" if the clock fails.
+inline std::string UtcNowIso8601() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  char buf[32];
+  if (now == static_cast<std::time_t>(-1) || !gmtime_r(&now, &tm) ||
+      std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm) == 0) {
+    return "";
+  }
+  return buf;
+}
+
+/// gethostname(), or "" when it fails.
+inline std::string HostName() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "";
+  return buf;
+}
+
+class App {
+ public:
+  App(std::string program, std::string description)
+      : program_(std::move(program)), cli_(std::move(description), program_) {
+    cli_.set_version_flag("--version", VersionLine(program_),
+                          "Print the version and the commit it was built from, and exit");
+    // A repeated single-valued option: the last one counts (as before CLI11).
+    cli_.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  }
+  App(const App&) = delete;
+  App& operator=(const App&) = delete;
+
+  const std::string& program() const { return program_; }
+  CLI::App& cli() { return cli_; }
+
+  /// Parses argv. Returns nothing when the app should go on; else the exit code after printing:
+  /// 0 for --help/--version (1 if stdout cannot be written), 2 for a bad option or value.
+  std::optional<int> Parse(int argc, char** argv) {
+    try {
+      cli_.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {
+        cli_.exit(e, std::cout, std::cerr);  // --help or --version
+        if (!std::cout.flush()) {
+          Error("cannot write to standard output");
+          return kExitFailed;
+        }
+        return kExitOk;
+      }
+      std::cerr << program_ << ": " << e.what() << "\n"
+                << "Run '" << program_ << " --help' for the options.\n";
+      return kExitUsage;
+    }
+    return std::nullopt;
+  }
+
+  /// "NAME: msg" on stderr.
+  void Error(const std::string& msg) const { std::cerr << program_ << ": " << msg << "\n"; }
+
+  /// A usage error found after parsing (a value CLI11 cannot check): message, hint, exit 2.
+  [[noreturn]] void UsageError(const std::string& msg) const {
+    std::cerr << program_ << ": " << msg << "\n"
+              << "Run '" << program_ << " --help' for the options.\n";
+    std::exit(kExitUsage);
+  }
+
+ private:
+  std::string program_;
+  CLI::App cli_;
+};
+
+}  // namespace steerfeel::apps
