@@ -32,6 +32,8 @@ install(TARGETS steerfeel_options EXPORT steerfeelTargets)
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)  # summary.json (src/sim, used inside only)
+find_package(CLI11 2.1 CONFIG REQUIRED)           # the apps' argument parser (apps/app_common.h)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE IMPORTED_TARGET ode)
 

@@ -2,7 +2,6 @@
 # Every app links steerfeel_app_common: CLI11 (app_common.h: --help, --version, usage errors and
 # exit codes the same way in every app), the version library, the tool paths (tool_paths.h)
 # and the project's warning flags.
-find_package(CLI11 CONFIG REQUIRED)
 add_library(steerfeel_app_common INTERFACE)
 target_include_directories(steerfeel_app_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(steerfeel_app_common INTERFACE CLI11::CLI11 steerfeel_version

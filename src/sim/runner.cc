@@ -13,35 +13,6 @@
 namespace steerfeel::sim {
 namespace {
 
-std::string JsonString(const std::string& s) {
-  std::string o = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      case '\r': o += "\\r"; break;
-      default:
-        if (c < 0x20) {
-          char b[8];
-          std::snprintf(b, sizeof b, "\\u%04x", c);
-          o += b;
-        } else {
-          o += static_cast<char>(c);
-        }
-    }
-  }
-  return o + "\"";
-}
-
-std::string JsonNumber(double v) {
-  if (!std::isfinite(v)) return "null";  // JSON has no inf/NaN: null means "not reached"
-  char b[40];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
-
 void WriteCurveCsv(const Scenario& sc, const Recording& rec, const std::string& path) {
   // The static map at each distinct speed the run spends time at (rounded to 0.1 km/h), over
   // the angle range the run covers plus a margin, at rate 0.
@@ -89,47 +60,6 @@ std::vector<std::pair<std::string, double>> StandardMetrics(const Recording& rec
   return m;
 }
 
-std::string SummaryJson(const Scenario& sc, const RunResult& r) {
-  std::ostringstream j;
-  j << "{\n  \"scenario\": " << JsonString(r.name) << ",\n";
-  j << "  \"description\": " << JsonString(sc.description) << ",\n";
-  j << "  \"file\": " << JsonString(sc.file) << ",\n";
-  j << "  \"duration_s\": " << JsonNumber(r.duration_s) << ",\n";
-  j << "  \"steps\": " << r.steps << ",\n";
-  j << "  \"wall_time_s\": " << JsonNumber(r.wall_time_s) << ",\n";
-  j << "  \"real_time_factor\": "
-    << JsonNumber(r.wall_time_s > 0 ? r.duration_s / r.wall_time_s : 0.0) << ",\n";
-  j << "  \"passed\": " << (r.passed ? "true" : "false") << ",\n";
-  j << "  \"feel_fault\": " << (r.feel_fault ? "true" : "false") << ",\n";
-  if (!r.error.empty()) j << "  \"error\": " << JsonString(r.error) << ",\n";
-  j << "  \"features\": " << JsonString(sc.feel.features.ToString()) << ",\n";
-  j << "  \"expectations\": [";
-  for (std::size_t i = 0; i < r.expectations.size(); ++i) {
-    const auto& x = r.expectations[i];
-    const auto& e = x.expectation;
-    std::string limit;
-    if (e.op == "between") limit = "[" + JsonNumber(e.value) + ", " + JsonNumber(e.value2) + "]";
-    else if (e.op == "near") limit = JsonString(JsonNumber(e.value) + " ± " + JsonNumber(e.value2));
-    else limit = JsonNumber(e.value);
-    j << (i ? "," : "") << "\n    {\"name\": " << JsonString(e.name)
-      << ", \"metric\": " << JsonString(e.metric) << ", \"op\": " << JsonString(e.op)
-      << ", \"limit\": " << limit << ", \"value\": " << JsonNumber(x.value)
-      << ", \"passed\": " << (x.passed ? "true" : "false");
-    if (e.from_s) j << ", \"from_s\": " << JsonNumber(*e.from_s);
-    if (e.to_s) j << ", \"to_s\": " << JsonNumber(*e.to_s);
-    if (!e.why.empty()) j << ", \"why\": " << JsonString(e.why);
-    if (!x.error.empty()) j << ", \"error\": " << JsonString(x.error);
-    j << "}";
-  }
-  j << "\n  ],\n  \"metrics\": {";
-  for (std::size_t i = 0; i < r.metrics.size(); ++i) {
-    j << (i ? "," : "") << "\n    " << JsonString(r.metrics[i].first) << ": "
-      << JsonNumber(r.metrics[i].second);
-  }
-  j << "\n  },\n  \"notes\": " << JsonString(sc.notes) << "\n}\n";
-  return j.str();
-}
-
 RunResult RunScenario(const Scenario& sc, const std::string& out_root, const RunOptions& opt) {
   RunResult r;
   r.name = sc.name;
@@ -168,7 +98,7 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
   if (opt.write_files) {
     try {
       std::filesystem::create_directories(r.out_dir);
-      std::ofstream(r.out_dir + "/summary.json") << SummaryJson(sc, r);
+      WriteSummaryJson(r.out_dir + "/summary.json", sc, r, opt.provenance);
     } catch (const std::exception& e) {
       if (r.error.empty()) r.error = e.what();
       r.passed = false;

@@ -5,7 +5,8 @@ foreach(src ${STEERFEEL_SIM_TESTS})
   add_executable(sim_${name} ${src})
   target_include_directories(sim_${name} PRIVATE ${PROJECT_SOURCE_DIR}/test)
   target_compile_definitions(sim_${name} PRIVATE STEERFEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(sim_${name} PRIVATE steerfeel_sim GTest::gtest_main steerfeel_options)
+  target_link_libraries(sim_${name} PRIVATE steerfeel_sim GTest::gtest_main steerfeel_options
+                        nlohmann_json::nlohmann_json)
   gtest_discover_tests(sim_${name} TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60)
 endforeach()
 

@@ -12,6 +12,7 @@
 
 #include "steerfeel/sim/metrics.h"
 #include "steerfeel/sim/scenario.h"
+#include "steerfeel/sim/summary.h"
 
 namespace steerfeel::sim {
 
@@ -34,6 +35,8 @@ struct RunOptions {
   std::function<double()> wall_clock;
   /// Called now and then with the fraction done, from the running thread.
   std::function<void(double)> progress;
+  /// Written into summary.json (command line, date, host: filled by the app).
+  Provenance provenance;
 };
 
 /// Runs `sc`, checks its expectations, and (if write_files) writes OUT/NAME/...
@@ -42,8 +45,5 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
 
 /// The standard metrics every summary carries.
 std::vector<std::pair<std::string, double>> StandardMetrics(const Recording& rec);
-
-/// JSON text of a result (the summary.json format).
-std::string SummaryJson(const Scenario& sc, const RunResult& r);
 
 }  // namespace steerfeel::sim

@@ -1,0 +1,111 @@
+#include "steerfeel/sim/summary.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "steerfeel/sim/runner.h"
+
+namespace steerfeel::sim {
+namespace {
+
+using Json = nlohmann::ordered_json;  // keys in the order written, as the format lists them
+
+// JSON has no inf/NaN: null means "not reached".
+Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+// "" means unknown.
+Json TextOrNull(const std::string& s) { return s.empty() ? Json(nullptr) : Json(s); }
+
+std::string Format(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+Json Limit(const Expectation& e) {
+  if (e.op == "between") return Json::array({Number(e.value), Number(e.value2)});
+  if (e.op == "near") return Format(e.value) + " ± " + Format(e.value2);
+  return Number(e.value);
+}
+
+std::string Errno() { return std::strerror(errno); }
+
+}  // namespace
+
+std::string SummaryJson(const Scenario& sc, const RunResult& r, const Provenance& prov) {
+  Json j;
+  j["scenario"] = r.name;
+  j["description"] = sc.description;
+  j["file"] = sc.file;
+  j["duration_s"] = Number(r.duration_s);
+  j["steps"] = r.steps;
+  j["wall_time_s"] = Number(r.wall_time_s);
+  j["real_time_factor"] = Number(r.wall_time_s > 0 ? r.duration_s / r.wall_time_s : 0.0);
+  j["passed"] = r.passed;
+  j["feel_fault"] = r.feel_fault;
+  if (!r.error.empty()) j["error"] = r.error;
+  j["features"] = sc.feel.features.ToString();
+  Json expectations = Json::array();
+  for (const auto& x : r.expectations) {
+    const Expectation& e = x.expectation;
+    Json o;
+    o["name"] = e.name;
+    o["metric"] = e.metric;
+    o["op"] = e.op;
+    o["limit"] = Limit(e);
+    o["value"] = Number(x.value);
+    o["passed"] = x.passed;
+    if (e.from_s) o["from_s"] = Number(*e.from_s);
+    if (e.to_s) o["to_s"] = Number(*e.to_s);
+    if (!e.why.empty()) o["why"] = e.why;
+    if (!x.error.empty()) o["error"] = x.error;
+    expectations.push_back(std::move(o));
+  }
+  j["expectations"] = std::move(expectations);
+  Json metrics = Json::object();
+  for (const auto& [name, value] : r.metrics) metrics[name] = Number(value);
+  j["metrics"] = std::move(metrics);
+  j["notes"] = sc.notes;
+  const bool known = !prov.commit.empty();
+  j["provenance"] = Json{{"command_line", TextOrNull(prov.command_line)},
+                         {"version", TextOrNull(prov.version)},
+                         {"commit", TextOrNull(prov.commit)},
+                         {"dirty", known ? Json(prov.dirty) : Json(nullptr)},
+                         {"date", TextOrNull(prov.date)},
+                         {"host", TextOrNull(prov.host)}};
+  return j.dump(2, ' ', /*ensure_ascii=*/false, Json::error_handler_t::replace) + "\n";
+}
+
+void WriteSummaryJson(const std::string& path, const Scenario& sc, const RunResult& r,
+                      const Provenance& prov) {
+  const std::string text = SummaryJson(sc, r, prov);
+  // Unique beside the target (same file system, so the rename is atomic), also when several
+  // processes or threads write into one folder.
+  static std::atomic<unsigned> counter{0};
+  const std::string tmp =
+      path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
+  auto fail = [&](const std::string& why) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot write the summary (" + why + ")");
+  };
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) fail(tmp + ": " + Errno());
+  std::string error;
+  if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0) {
+    error = Errno();
+  }
+  if (std::fclose(f) != 0 && error.empty()) error = Errno();
+  if (!error.empty()) fail(tmp + ": " + error);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("renaming " + tmp + ": " + Errno());
+}
+
+}  // namespace steerfeel::sim
