@@ -107,6 +107,12 @@ int main(int argc, char** argv) {
     }
   }
 
+  // Where the runs come from, written into every summary.json (the library reads no clock).
+  sim::Provenance provenance;
+  provenance.command_line = apps::CommandLine(argc, argv);
+  provenance.date = apps::UtcNowIso8601();
+  provenance.host = apps::HostName();
+
   // Run, `jobs` at a time. Progress on a terminal; one line per finished run otherwise.
   const bool tty = isatty(STDERR_FILENO);
   std::vector<sim::RunResult> results(scenarios.size());
@@ -129,6 +135,7 @@ int main(int argc, char** argv) {
     for (std::size_t i; (i = next++) < scenarios.size();) {
       sim::RunOptions opt;
       opt.wall_clock = WallSeconds;
+      opt.provenance = provenance;
       opt.progress = [&, i](double f) {
         fraction[i] = f;
         if (tty) show(scenarios[i].name);

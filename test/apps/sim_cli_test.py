@@ -2,8 +2,11 @@
 
 Run by ctest: python sim_cli_test.py PATH/TO/steerfeel-sim SOURCE_DIR
 """
+import datetime
 import json
 import os
+import shlex
+import socket
 import subprocess
 import sys
 import tempfile
@@ -77,6 +80,38 @@ class SimTool(common_cli.CommonCli, unittest.TestCase):
         self.assertEqual(r.returncode, 1)
         self.assertIn("1 passed, 1 failed", r.stdout)
         self.assertRegex(r.stdout, r"bad\s+FAIL")
+
+    def test_provenance(self):
+        ok = self.write("ok.yaml", SCENARIO.format(name="ok", op="above"))
+        out = os.path.join(self.d, "out dir")  # a space: must be quoted in command_line
+        override = "driver=[{type: ramp, target_angle_rad: 1.0, rate_rads: 1.0}]"
+        before = datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0)
+        r = run(ok, "-o", out, "--no-plots", "--set", override, "-j", "1")
+        after = datetime.datetime.now(datetime.timezone.utc)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        p = load_json(os.path.join(out, "ok", "summary.json"))["provenance"]
+        self.assertEqual(set(p), {"command_line", "version", "commit", "dirty", "date", "host"})
+        # The command line as a shell would split it back: exactly the arguments given.
+        self.assertEqual(shlex.split(p["command_line"]),
+                         [EXE, ok, "-o", out, "--no-plots", "--set", override, "-j", "1"])
+        self.assertTrue(p["date"].endswith("Z"), p["date"])
+        date = datetime.datetime.strptime(p["date"], "%Y-%m-%dT%H:%M:%SZ").replace(
+            tzinfo=datetime.timezone.utc)
+        self.assertLessEqual(before, date)
+        self.assertLessEqual(date, after)
+        self.assertEqual(p["host"], socket.gethostname())
+        self.assertEqual(p["version"], common_cli.project_version(SRC))
+        head = common_cli.git(SRC, "rev-parse", "--short", "HEAD")
+        if head is None:
+            self.assertIsNone(p["commit"])
+            self.assertIsNone(p["dirty"])
+        else:
+            self.assertEqual(p["commit"], head)
+            self.assertIsInstance(p["dirty"], bool)
+        # The same facts as --version.
+        version = run("--version").stdout
+        self.assertIn(f" {p['version']} (commit {p['commit'] or 'unknown'}", version)
+        self.assertEqual(p["dirty"] is True, ", dirty)" in version)
 
     def test_set_overrides_the_scenario(self):
         ok = self.write("ok.yaml", SCENARIO.format(name="ok", op="above"))
