@@ -50,7 +50,8 @@ class CommonCli:
             self.assertIsNone(m.group(3))
         else:
             # The build regenerates the commit; a stale build (HEAD moved since) fails here.
-            self.assertEqual(m.group(2), head)
+            self.assertEqual(m.group(2), head,
+                             f"{self.EXE} was built from {m.group(2)} but HEAD is {head}: rebuild")
 
     def test_version_fails_when_stdout_cannot_be_written(self):
         if not os.path.exists("/dev/full"):
