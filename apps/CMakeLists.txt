@@ -10,6 +10,11 @@ target_compile_definitions(steerfeel_app_common INTERFACE
   STEERFEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STEERFEEL_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 
+# Real-time pacing (clock_nanosleep, absolute deadlines): apps inject it into the engine.
+add_library(steerfeel_realtime STATIC realtime_pacer.cc)
+target_include_directories(steerfeel_realtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(steerfeel_realtime PUBLIC steerfeel_sim PRIVATE steerfeel_options)
+
 # steerfeel_add_app(NAME SOURCE LIBRARIES...): one app, installed.
 function(steerfeel_add_app name source)
   add_executable(${name} ${source})
@@ -18,4 +23,4 @@ function(steerfeel_add_app name source)
 endfunction()
 
 steerfeel_add_app(steerfeel-curve steerfeel_curve.cc steerfeel_feel steerfeel_config)
-steerfeel_add_app(steerfeel-sim steerfeel_sim.cc steerfeel_sim Threads::Threads)
+steerfeel_add_app(steerfeel-sim steerfeel_sim.cc steerfeel_sim steerfeel_realtime Threads::Threads)

@@ -1,7 +1,7 @@
 // steerfeel-sim: runs scenario files (pure simulation), checks their expectations, writes
 // OUT/NAME/{run.csv,curve.csv,summary.json,*.png} and OUT/index.html.
 //
-//   steerfeel-sim FILE_OR_DIR... -o OUT [--set key=value]... [--jobs N] [--no-plots]
+//   steerfeel-sim FILE_OR_DIR... -o OUT [--set key=value]... [--jobs N] [--no-plots] [--realtime]
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -19,6 +20,7 @@
 #include "app_common.h"
 #include "tool_paths.h"
 #include "steerfeel/config/yaml_util.h"
+#include "realtime_pacer.h"
 #include "steerfeel/sim/runner.h"
 #include "steerfeel/sim/scenario.h"
 
@@ -57,6 +59,10 @@ int main(int argc, char** argv) {
   cli.add_option("-j,--jobs", jobs, "run N scenarios in parallel (default: number of cores)")
       ->type_name("N")->check(CLI::Range(1u, 256u));
   cli.add_flag("--no-plots", no_plots, "skip the PNG plots and index.html (no Python needed)");
+  bool realtime = false;
+  cli.add_flag("--realtime", realtime,
+               "pace each run in real time (clock_nanosleep to absolute deadlines, one per\n"
+               "controller period); overruns are faults; summary.json gets the period error");
   cli.footer("Exit status: 0 all expectations hold, 1 an expectation failed or a run failed,\n"
              "2 bad usage or a bad scenario file.");
   if (auto rc = app.Parse(argc, argv)) return *rc;
@@ -136,6 +142,11 @@ int main(int argc, char** argv) {
       sim::RunOptions opt;
       opt.wall_clock = WallSeconds;
       opt.provenance = provenance;
+      if (realtime) {
+        opt.make_pacer = [](double period_s) -> std::unique_ptr<sim::Pacer> {
+          return std::make_unique<apps::RealTimePacer>(period_s);
+        };
+      }
       opt.progress = [&, i](double f) {
         fraction[i] = f;
         if (tty) show(scenarios[i].name);

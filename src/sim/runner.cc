@@ -96,6 +96,11 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
     // metrics; nothing keeps them.
     Simulation::Options so;
     so.record_in_memory = false;
+    std::unique_ptr<Pacer> pacer;
+    if (opt.make_pacer) {
+      pacer = opt.make_pacer(sc.controller_period());
+      so.pacer = pacer.get();
+    }
     Simulation sim(sc, so);
     ExpectationSet checks(sc.expect, StandardMetricExpressions());
     ExpectationSink check_sink(checks);
@@ -130,6 +135,7 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
       }
       r.fault = "fault at t = " + std::to_string(health.first_fault_tick() * sc.dt_s) + " s: " + bits;
     }
+    if (pacer) r.pacer_stats = pacer->Stats();
     r.passed = !health.faulted();
     r.expectations = checks.Results();
     for (const auto& x : r.expectations) r.passed = r.passed && x.passed;

@@ -57,6 +57,13 @@ std::string SummaryJson(const Scenario& sc, const RunResult& r, const Provenance
   Json health = Json::object();  // ticks each health bit was raised (health.h)
   for (const auto& [name, count] : r.health_counts) health[name] = count;
   j["health"] = std::move(health);
+  j["link"] = Json{{"delay_s", Number(sc.link_delay_s)},
+                   {"controller_period_s", Number(sc.controller_period())}};
+  if (!r.pacer_stats.empty()) {
+    Json pacer = Json::object();
+    for (const auto& [name, value] : r.pacer_stats) pacer[name] = Number(value);
+    j["pacer"] = std::move(pacer);
+  }
   j["features"] = sc.feel.features.ToString();
   Json expectations = Json::array();
   for (const auto& x : r.expectations) {

@@ -7,3 +7,9 @@ add_test(NAME apps.sim_cli
   COMMAND "${STEERFEEL_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.py"
           $<TARGET_FILE:steerfeel-sim> "${PROJECT_SOURCE_DIR}")
 set_tests_properties(apps.sim_cli PROPERTIES ENVIRONMENT "MPLBACKEND=Agg" TIMEOUT 300)
+
+# The real-time pacer the apps inject (apps/realtime_pacer.h).
+add_executable(apps_realtime_pacer_test realtime_pacer_test.cc)
+target_link_libraries(apps_realtime_pacer_test PRIVATE steerfeel_realtime GTest::gtest_main
+                      steerfeel_options)
+gtest_discover_tests(apps_realtime_pacer_test TEST_PREFIX "apps." DISCOVERY_TIMEOUT 60)

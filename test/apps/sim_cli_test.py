@@ -10,6 +10,7 @@ import socket
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -112,6 +113,33 @@ class SimTool(common_cli.CommonCli, unittest.TestCase):
         version = run("--version").stdout
         self.assertIn(f" {p['version']} (commit {p['commit'] or 'unknown'}", version)
         self.assertEqual(p["dirty"] is True, ", dirty)" in version)
+
+    def test_realtime_pacing(self):
+        # 0.5 s simulated at a 5 ms controller period in real time cannot finish in less than
+        # 0.5 s of wall time; as fast as possible it takes a few milliseconds.
+        sc = self.write("rt.yaml", "name: rt\nduration_s: 0.5\ncontroller_period_s: 0.005\n"
+                                   "vehicle: {speed_kmh: 30}\n"
+                                   "driver: [{type: hold, angle_rad: 0.2, duration_s: 1}]\n")
+        out = os.path.join(self.d, "out")
+        t0 = time.monotonic()
+        r = run(sc, "-o", out, "--no-plots", "--realtime")
+        wall = time.monotonic() - t0
+        self.assertIn(r.returncode, (0, 1), r.stderr)
+        self.assertGreaterEqual(wall, 0.5)
+        s = load_json(os.path.join(out, "rt", "summary.json"))
+        self.assertEqual(s["pacer"]["ticks"], 100)  # 0.5 s / 5 ms controller ticks
+        for k in ("overruns", "period_error_p50_us", "period_error_p99_us", "period_error_max_us"):
+            self.assertIn(k, s["pacer"])
+        self.assertLessEqual(s["pacer"]["period_error_p50_us"], s["pacer"]["period_error_max_us"] + 1)
+        self.assertEqual(s["link"]["controller_period_s"], 0.005)
+        # An overrun is a fault: a run with one cannot pass.
+        if s["pacer"]["overruns"] > 0:
+            self.assertFalse(s["passed"])
+            self.assertGreater(s["health"]["pacer_overrun"], 0)
+        else:
+            self.assertTrue(s["passed"], s)
+        r = run(sc, "-o", out, "--no-plots")
+        self.assertNotIn("pacer", load_json(os.path.join(out, "rt", "summary.json")))
 
     def test_set_overrides_the_scenario(self):
         ok = self.write("ok.yaml", SCENARIO.format(name="ok", op="above"))

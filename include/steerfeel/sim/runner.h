@@ -7,10 +7,12 @@
 // Plots are drawn afterwards by tools/report.py --plots (one Python process for a whole suite).
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "steerfeel/sim/metrics.h"
+#include "steerfeel/sim/pacer.h"
 #include "steerfeel/sim/scenario.h"
 #include "steerfeel/sim/summary.h"
 
@@ -31,6 +33,8 @@ struct RunResult {
   std::vector<std::pair<std::string, long long>> health_counts;
   /// Set when a fault was raised (then passed = false): when, and which bits.
   std::string fault;
+  /// The pacer's figures (real time: overruns, period error p50/p99/max), name -> value.
+  std::vector<std::pair<std::string, double>> pacer_stats;
 };
 
 struct RunOptions {
@@ -41,6 +45,8 @@ struct RunOptions {
   std::function<void(double)> progress;
   /// Written into summary.json (command line, date, host: filled by the app).
   Provenance provenance;
+  /// Makes the pacer for a run with this controller period; unset: as fast as possible.
+  std::function<std::unique_ptr<Pacer>(double controller_period_s)> make_pacer;
 };
 
 /// Runs `sc`, checks its expectations, and (if write_files) writes OUT/NAME/...
