@@ -9,5 +9,6 @@ target_include_directories(steerfeel_sim PUBLIC
 # does not need it.
 target_link_libraries(steerfeel_sim PUBLIC steerfeel_feel steerfeel_control steerfeel_plant
                       steerfeel_config steerfeel_version
+                      Threads::Threads
                       PRIVATE steerfeel_options $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 install(TARGETS steerfeel_sim EXPORT steerfeelTargets)

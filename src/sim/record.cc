@@ -96,7 +96,8 @@ void Recording::WriteCsv(const std::string& path) const {
   sink.Close();
 }
 
-CsvSink::CsvSink(std::string path) : path_(std::move(path)), partial_(path_ + ".partial") {
+CsvSink::CsvSink(std::string path, bool background)
+    : path_(std::move(path)), partial_(path_ + ".partial"), background_(background) {
   f_ = std::fopen(partial_.c_str(), "wb");
   if (!f_) {
     throw std::runtime_error(partial_ + ": cannot create (" + std::strerror(errno) + ")");
@@ -105,9 +106,14 @@ CsvSink::CsvSink(std::string path) : path_(std::move(path)), partial_(path_ + ".
   const std::string h = HeaderLine();
   std::memcpy(buf_.data(), h.data(), h.size());
   used_ = h.size();
+  if (background_) {
+    for (auto& c : chunk_) c.resize(kChunkRows * kColumnCount);
+    writer_ = std::thread([this] { WriterLoop(); });
+  }
 }
 
 CsvSink::~CsvSink() {
+  StopWriter();
   if (f_) {
     std::fclose(f_);
     std::remove(partial_.c_str());
@@ -126,7 +132,7 @@ void CsvSink::Flush() {
   used_ = 0;
 }
 
-void CsvSink::Write(const double* row) {
+void CsvSink::FormatRow(const double* row) {
   char* p = buf_.data() + used_;
   for (std::size_t c = 0; c < kColumnCount; ++c) {
     if (c) *p++ = ',';
@@ -134,12 +140,61 @@ void CsvSink::Write(const double* row) {
   }
   *p++ = '\n';
   used_ = static_cast<std::size_t>(p - buf_.data());
-  ++rows_;
   if (used_ >= kBufferBytes) Flush();
+}
+
+void CsvSink::Write(const double* row) {
+  ++rows_;
+  if (!background_) {
+    FormatRow(row);
+    return;
+  }
+  std::memcpy(chunk_[fill_].data() + fill_rows_ * kColumnCount, row,
+              kColumnCount * sizeof(double));
+  if (++fill_rows_ == kChunkRows) Handoff();
+}
+
+void CsvSink::Handoff() {
+  std::unique_lock<std::mutex> lock(mu_);
+  cv_.wait(lock, [this] { return pending_ < 0; });  // the writer has finished the other chunk
+  pending_ = fill_;
+  pending_rows_ = fill_rows_;
+  cv_.notify_all();
+  fill_ ^= 1;
+  fill_rows_ = 0;
+}
+
+void CsvSink::WriterLoop() {
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    cv_.wait(lock, [this] { return pending_ >= 0 || stop_; });
+    if (pending_ < 0) return;  // stopped with nothing left
+    const int chunk = pending_;
+    const std::size_t n = pending_rows_;
+    lock.unlock();
+    for (std::size_t r = 0; r < n; ++r) FormatRow(chunk_[chunk].data() + r * kColumnCount);
+    lock.lock();
+    pending_ = -1;
+    cv_.notify_all();
+  }
+}
+
+void CsvSink::StopWriter() {
+  if (!writer_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  writer_.join();
 }
 
 void CsvSink::Close() {
   if (!f_) return;
+  if (background_) {
+    if (fill_rows_ > 0) Handoff();
+    StopWriter();  // the writer finishes the chunk it was given, then ends
+  }
   Flush();
   const bool flushed = std::fflush(f_) == 0;
   if (!flushed && !failed_) {

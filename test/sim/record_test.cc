@@ -5,6 +5,7 @@
 
 #include <csignal>
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -188,6 +189,33 @@ TEST(FormatNumber, ZeroAndWholeNumbersTakeTheFastPathAndStayExact) {
   EXPECT_EQ(std::string(buf, FormatNumber(1e300, buf)), "1e+300");  // not the integer path
   EXPECT_EQ(std::string(buf, FormatNumber(std::nan(""), buf)), "nan");
   EXPECT_EQ(std::string(buf, FormatNumber(-INFINITY, buf)), "-inf");
+}
+
+}  // namespace
+}  // namespace steerfeel::sim
+
+namespace steerfeel::sim {
+namespace {
+
+TEST(CsvSink, BackgroundAndDirectModesWriteTheSameBytes) {
+  // More rows than two chunks, and a last chunk that is not full.
+  const std::string dir = steerfeel::testing::TestTempDir();
+  const std::string a = dir + "/background.csv", b = dir + "/direct.csv";
+  const std::size_t n = 2 * CsvSink::kChunkRows + 123;
+  {
+    CsvSink bg(a, true), direct(b, false);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::vector<double> row = Row(std::sin(0.01 * static_cast<double>(i)) * 1e3);
+      bg.Write(row.data());
+      direct.Write(row.data());
+    }
+    bg.Close();
+    direct.Close();
+    EXPECT_EQ(bg.rows_written(), n);
+  }
+  const std::string ta = Slurp(a), tb = Slurp(b);
+  EXPECT_EQ(ta, tb);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(ta.begin(), ta.end(), '\n')), n + 1);
 }
 
 }  // namespace

@@ -6,6 +6,9 @@
 // measurement CSV with a subset of the columns, back into a Recording.
 
 #include <array>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -89,11 +92,17 @@ class Recording final : public RecordSink {
 
 /// Streams records to a CSV file with the header of ColumnNames(): written to PATH.partial and
 /// renamed to PATH by Close() only when every byte was written, so a PATH that exists is
-/// complete. Memory is one fixed buffer. A sink destroyed without Close() removes the partial.
+/// complete. A sink destroyed without Close() removes the partial.
+///
+/// In the background mode (the default) Write() only copies the row into one of two chunks of
+/// kChunkRows rows; a writer thread formats and writes the other, so number formatting (the
+/// bulk of a row's cost) leaves the simulation's thread. Memory is the two chunks and one text
+/// buffer, whatever the run's length. The file's bytes are the same in both modes.
 class CsvSink final : public RecordSink {
  public:
+  static constexpr std::size_t kChunkRows = 4096;
   /// @throws std::runtime_error naming the path if it cannot be created.
-  explicit CsvSink(std::string path);
+  explicit CsvSink(std::string path, bool background = true);
   ~CsvSink() override;
   CsvSink(const CsvSink&) = delete;
   CsvSink& operator=(const CsvSink&) = delete;
@@ -103,7 +112,12 @@ class CsvSink final : public RecordSink {
   std::size_t rows_written() const { return rows_; }
 
  private:
+  void FormatRow(const double* row);  // into buf_, flushing it when full (writer side)
   void Flush();
+  void Handoff();                     // simulation side: give the filled chunk to the writer
+  void WriterLoop();
+  void StopWriter();
+
   std::string path_, partial_;
   std::FILE* f_ = nullptr;
   std::vector<char> buf_;
@@ -111,6 +125,17 @@ class CsvSink final : public RecordSink {
   std::size_t rows_ = 0;
   bool failed_ = false;
   int errno_ = 0;
+  // Background mode.
+  bool background_ = false;
+  std::vector<double> chunk_[2];
+  int fill_ = 0;               // the chunk Write() fills
+  std::size_t fill_rows_ = 0;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  int pending_ = -1;           // chunk handed to the writer, -1 when it is idle
+  std::size_t pending_rows_ = 0;
+  bool stop_ = false;
+  std::thread writer_;
 };
 
 /// Appends one number as run.csv writes it (shortest text that reads back to the same
