@@ -1,9 +1,11 @@
 #pragma once
-// Vehicle parameter files (config/vehicle/*.yaml) -> plant::VehicleParams.
+// Vehicle parameter files (config/vehicle/*.yaml) <-> plant::VehicleParams, through its field
+// list (fields.h).
 // Keys are the struct's field names; `front_tire`, `rear_tire` and `standstill` are nested
 // maps of TireParams / StandstillParams fields. Unknown keys are errors.
 
 #include <string>
+#include <vector>
 
 #include "steerfeel/config/yaml_util.h"
 #include "steerfeel/plant/vehicle.h"
@@ -20,5 +22,17 @@ plant::VehicleParams LoadVehicleParams(const std::string& file);
 /// its own keys, and validates (SingleTrackVehicle's constructor does).
 /// @throws ConfigError on a wrong type or an unknown key in a nested map.
 void ApplyVehicleYaml(MapReader& reader, plant::VehicleParams& params);
+
+/// Every field of `params` as a YAML map laid out like the parameter file (doubles in shortest
+/// round-trip form): loading YAML::Dump(ToYaml(p)) gives back p bitwise. For resolved scenarios.
+YAML::Node ToYaml(const plant::VehicleParams& params);
+
+/// Every valid dotted field path, in field-list order ("mass_kg", "front_tire.peak_factor_D", ...).
+/// The argument only picks the struct: the paths do not depend on its values.
+std::vector<std::string> FieldPaths(const plant::VehicleParams& params);
+
+/// Validates `params`; a broken rule becomes ConfigError "FILE:LINE: PATH.FIELD = VALUE: RULE"
+/// with the line of FIELD's key in `reader`'s map (the nearest enclosing map's if not there).
+void ValidateAt(const MapReader& reader, const plant::VehicleParams& params);
 
 }  // namespace steerfeel::config
