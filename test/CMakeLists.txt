@@ -1,4 +1,5 @@
 include(GoogleTest)
+add_subdirectory(config)
 add_subdirectory(feel)
 add_subdirectory(plant)
 add_subdirectory(sim)
