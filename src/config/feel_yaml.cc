@@ -21,7 +21,7 @@ feel::FeelParams LoadFeelParams(const std::string& file) {
   MapReader r(root, file, "");
   feel::FeelParams p;
   ApplyFeelYaml(r, p);
-  r.Finish();
+  r.Finish(FieldKeys(p));
   ValidateAt(r, p);
   return p;
 }

@@ -136,8 +136,10 @@ std::vector<std::string> ClosestFieldPaths(const std::vector<std::string>& valid
   }
   std::stable_sort(scored.begin(), scored.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Only names about as close as the best: a list of far-off names would hide the right one.
   std::vector<std::string> out;
   for (std::size_t i = 0; i < scored.size() && i < count; ++i) {
+    if (scored[i].first > scored[0].first + 2) break;
     out.push_back(valid[scored[i].second]);
   }
   return out;

@@ -8,7 +8,7 @@ namespace steerfeel::config {
 
 void ApplyRigYaml(MapReader& reader, plant::RigParams& params) {
   ReadFields(reader, params);
-  reader.Finish();
+  reader.Finish(FieldKeys(params));
   ValidateAt(reader, params);
 }
 

@@ -13,7 +13,7 @@ plant::VehicleParams LoadVehicleParams(const std::string& file) {
   MapReader r(root, file, "");
   plant::VehicleParams p;
   ApplyVehicleYaml(r, p);
-  r.Finish();
+  r.Finish(FieldKeys(p));
   ValidateAt(r, p);
   return p;
 }

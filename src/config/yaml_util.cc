@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "steerfeel/config/field_yaml.h"
+
 namespace steerfeel::config {
 
 std::string Location(const std::string& file, const YAML::Node& n) {
@@ -130,12 +132,18 @@ MapReader MapReader::Sub(const std::string& key) {
   return MapReader(n, file_, Where(key));
 }
 
-void MapReader::Finish() const {
+void MapReader::Finish() const { Finish({}); }
+
+void MapReader::Finish(const std::vector<std::string>& known) const {
   for (const auto& kv : node_) {
     const std::string k = kv.first.as<std::string>();
-    if (std::find(read_.begin(), read_.end(), k) == read_.end()) {
-      throw ConfigError(Location(file_, kv.first) + Where(k) + ": unknown key");
+    if (std::find(read_.begin(), read_.end(), k) != read_.end()) continue;
+    std::string closest;
+    for (const auto& c : ClosestFieldPaths(known, k)) {
+      closest += (closest.empty() ? " (closest: " : ", ") + Where(c);
     }
+    if (!closest.empty()) closest += ")";
+    throw ConfigError(Location(file_, kv.first) + Where(k) + ": unknown key" + closest);
   }
 }
 

@@ -428,7 +428,7 @@ TEST(ReadErrors, UnknownKeyNamesFileLineAndPath) {
   const std::string rig_file = Write("rig.yaml", rig);
   const std::string rig_msg = ErrorOf([&] { LoadRigParams(rig_file); });
   EXPECT_NE(rig_msg.find(rig_file + ":" + std::to_string(LineOf(rig_text, "  dampin:")) +
-                         ": column.dampin: unknown key"),
+                         ": column.dampin: unknown key (closest: column.damping_Nms_per_rad"),
             std::string::npos)
       << rig_msg << "\n" << rig_text;
 
@@ -438,15 +438,22 @@ TEST(ReadErrors, UnknownKeyNamesFileLineAndPath) {
   const std::string veh_file = Write("veh.yaml", veh);
   const std::string veh_msg = ErrorOf([&] { LoadVehicleParams(veh_file); });
   EXPECT_NE(veh_msg.find(veh_file + ":" + std::to_string(LineOf(veh_text, "  leverr_m:")) +
-                         ": standstill.leverr_m: unknown key"),
+                         ": standstill.leverr_m: unknown key (closest: standstill.lever_m"),
             std::string::npos)
       << veh_msg;
 
   const std::string feel_file = steerfeel::testing::WriteTestFile(
       "feel.yaml", "output:\n  max_torque_Nm: 20\nvelocity_limiter:\n  safe_max: 3\n");
   EXPECT_NE(ErrorOf([&] { LoadFeelParams(feel_file); })
-                .find(feel_file + ":4: velocity_limiter.safe_max: unknown key"),
+                .find(feel_file + ":4: velocity_limiter.safe_max: unknown key (closest: "
+                      "velocity_limiter.safe_max_Nm"),
             std::string::npos);
+  // A misspelled section at the top of a file names the sections.
+  const std::string top =
+      steerfeel::testing::WriteTestFile("top.yaml", "colum:\n  stiction_Nm: 1\n");
+  EXPECT_NE(
+      ErrorOf([&] { LoadRigParams(top); }).find(top + ":1: colum: unknown key (closest: column"),
+      std::string::npos);
 }
 
 TEST(ReadErrors, ValidationErrorsOfEveryStructNameLineAndPath) {
@@ -469,7 +476,8 @@ TEST(ReadErrors, ValidationErrorsOfEveryStructNameLineAndPath) {
   const YAML::Node g = YAML::Load("rig:\n  cogging:\n    harmonic_phases_rad: [0, 1e400, 0]\n");
   MapReader gr(g["rig"], "s.yaml", "rig.set");
   plant::RigParams gp;
-  EXPECT_NE(ErrorOf([&] { ApplyRigYaml(gr, gp); }).find("s.yaml:3: rig.set.cogging.harmonic_phases_rad"),
+  EXPECT_NE(ErrorOf([&] { ApplyRigYaml(gr, gp); })
+                .find("s.yaml:3: rig.set.cogging.harmonic_phases_rad"),
             std::string::npos);
   gp = plant::RigParams{};
   gp.cogging.harmonics[2].phase_rad = std::numeric_limits<double>::infinity();
@@ -520,13 +528,19 @@ TEST(FieldPaths, TypoGivesTheClosestValidNames) {
   const auto rig = FieldPaths(plant::RigParams{});
   const std::string origin = "--set rig.set.column.dampin=1";
   const std::string m = ErrorOf([&] { CheckFieldPath(rig, "column.dampin", origin); });
-  EXPECT_EQ(m.rfind(origin + ": unknown field 'column.dampin' (closest: column.damping_Nms_per_rad", 0), 0u)
+  EXPECT_EQ(
+      m.rfind(origin + ": unknown field 'column.dampin' (closest: column.damping_Nms_per_rad", 0),
+      0u)
       << m;
   EXPECT_EQ(ClosestFieldPaths(rig, "colum.stiction_Nm").front(), "column.stiction_Nm");
   EXPECT_EQ(ClosestFieldPaths(rig, "rack.dampnig_Nms_per_rad").front(), "rack.damping_Nms_per_rad");
   EXPECT_EQ(ClosestFieldPaths(rig, "cogging.harmonic_order").front(), "cogging.harmonic_orders");
   EXPECT_EQ(ClosestFieldPaths(FieldPaths(plant::VehicleParams{}), "mass").front(), "mass_kg");
-  EXPECT_EQ(ClosestFieldPaths(rig, "x", 2).size(), 2u);
+  // why: "dampin" is a prefix of one name only; the other column names are far off.
+  EXPECT_EQ(ClosestFieldPaths(rig, "column.dampin"),
+            std::vector<std::string>{"column.damping_Nms_per_rad"});
+  EXPECT_EQ(ClosestFieldPaths(rig, "zzz").size(), 1u);  // something is always suggested
+  EXPECT_EQ(ClosestFieldPaths(rig, "column.s", 1).size(), 1u);
   EXPECT_NO_THROW(CheckFieldPath(rig, "column.damping_Nms_per_rad", origin));
 }
 

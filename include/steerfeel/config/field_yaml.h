@@ -23,6 +23,32 @@ namespace steerfeel::config {
 /// "-.inf" (the YAML spellings, which the reader rejects as not finite) otherwise.
 std::string FormatDouble(double x);
 
+/// Collects the keys of one struct's map (its direct fields, not recursing).
+class KeyLister {
+ public:
+  explicit KeyLister(std::vector<std::string>& out) : out_(out) {}
+  template <class T>
+  void operator()(const char* key, T& /*field*/) {
+    out_.push_back(key);
+  }
+  template <class T, class... M>
+  void ParallelLists(const char* /*name*/, std::vector<T>& /*v*/, const ListColumn<T, M>&... cols) {
+    (out_.push_back(cols.key), ...);
+  }
+
+ private:
+  std::vector<std::string>& out_;
+};
+
+/// The keys a map of P may hold.
+template <class P>
+std::vector<std::string> FieldKeys(P p) {
+  std::vector<std::string> out;
+  KeyLister lister(out);
+  VisitFields(p, lister);
+  return out;
+}
+
 /// Reads the fields present in a map into a struct through its field list. Nested structs are
 /// sub-maps, finished (unknown keys rejected) here; the caller finishes the outer map, since it
 /// may hold the caller's own keys too. Absent keys keep the struct's value.
@@ -45,7 +71,7 @@ class FieldReader {
     MapReader sub = r_.Sub(key);
     FieldReader inner(sub);
     VisitFields(s, inner);
-    sub.Finish();
+    sub.Finish(FieldKeys(s));
   }
 
   /// Each column is one list, defaulting to the current elements' values; all lists must end up
@@ -264,8 +290,9 @@ void ThrowAtField(const MapReader& r, P p, std::string_view message,
                    std::string(message.substr(colon + 2)));
 }
 
-/// The entries of `valid` nearest to `path`, best first (at most `count`): same section first,
-/// then by edit distance of the last component, a typed prefix of a name counting as close.
+/// The entries of `valid` nearest to `path`, best first: same section first, then by edit
+/// distance of the last component, a typed prefix of a name counting as close. At most `count`,
+/// and only those within 2 of the best score (never none if `valid` is not empty).
 std::vector<std::string> ClosestFieldPaths(const std::vector<std::string>& valid,
                                            const std::string& path, std::size_t count = 3);
 

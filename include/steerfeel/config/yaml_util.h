@@ -48,6 +48,10 @@ class MapReader {
   MapReader Sub(const std::string& key);
   /// @throws ConfigError naming every key that was not read.
   void Finish() const;
+  /// As Finish(), and the message also names the entries of `known` (the map's valid keys)
+  /// closest to the unknown key: "FILE:LINE: column.dampin: unknown key (closest:
+  /// column.damping_Nms_per_rad, ...)".
+  void Finish(const std::vector<std::string>& known) const;
 
   [[noreturn]] void Fail(const std::string& key, const YAML::Node& n, const std::string& rule) const;
   const std::string& file() const { return file_; }
