@@ -1,6 +1,8 @@
 #include "steerfeel/sim/runner.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -67,6 +69,25 @@ class CurveSpan final : public RecordSink {
   double lo_ = 0.0, hi_ = 0.0;
 };
 
+// Writes `text` to PATH.partial, checks every step, renames it to PATH.
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  const std::string partial = path + ".partial";
+  std::FILE* f = std::fopen(partial.c_str(), "wb");
+  if (!f) throw std::runtime_error(partial + ": cannot create (" + std::strerror(errno) + ")");
+  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  const int e = errno;
+  const bool closed = std::fclose(f) == 0;
+  if (!wrote || !closed) {
+    std::remove(partial.c_str());
+    throw std::runtime_error(path + ": write failed (" + std::strerror(wrote ? errno : e) + ")");
+  }
+  if (std::rename(partial.c_str(), path.c_str()) != 0) {
+    const int re = errno;
+    std::remove(partial.c_str());
+    throw std::runtime_error(path + ": cannot rename into place (" + std::strerror(re) + ")");
+  }
+}
+
 // Feeds every record to the expectations and the standard metrics (single pass, O(1) memory).
 class ExpectationSink final : public RecordSink {
  public:
@@ -110,6 +131,9 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
     std::unique_ptr<CsvSink> csv;
     if (opt.write_files) {
       std::filesystem::create_directories(r.out_dir);
+      if (sc.source.IsDefined()) {
+        WriteFileAtomically(r.out_dir + "/scenario.resolved.yaml", ResolvedScenarioYaml(sc));
+      }
       csv = std::make_unique<CsvSink>(r.out_dir + "/run.csv");
       sim.AddSink(csv.get());
     }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "steerfeel/config/feel_yaml.h"
+#include "steerfeel/config/field_yaml.h"
 #include "steerfeel/config/rig_yaml.h"
 #include "steerfeel/config/vehicle_yaml.h"
 #include "steerfeel/config/yaml_util.h"
@@ -317,6 +318,7 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
   MapReader r(root, file, "");
   Scenario s;
   s.file = file;
+  s.source = YAML::Clone(root);
   r.Read("name", s.name);
   if (s.name.empty()) s.name = std::filesystem::path(file).stem().string();
   r.Read("description", s.description);
@@ -490,6 +492,100 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
   }
   r.Finish();
   return s;
+}
+
+namespace {
+
+// A copy of map `n` without the keys in `drop`.
+YAML::Node MapWithout(const YAML::Node& n, std::initializer_list<std::string> drop) {
+  YAML::Node out(YAML::NodeType::Map);
+  if (!n.IsDefined() || !n.IsMap()) return out;
+  for (const auto& kv : n) {
+    const std::string k = kv.first.Scalar();
+    if (std::find(drop.begin(), drop.end(), k) != drop.end()) continue;
+    out[k] = YAML::Clone(kv.second);
+  }
+  return out;
+}
+
+std::string Number(double v) { return config::FormatDouble(v); }
+
+}  // namespace
+
+std::string ResolvedScenarioYaml(const Scenario& sc) {
+  if (!sc.source.IsDefined() || !sc.source.IsMap()) {
+    throw ConfigError("scenario '" + sc.name + "': built in code, nothing to resolve");
+  }
+  const YAML::Node& src = sc.source;
+  YAML::Node out(YAML::NodeType::Map);
+  // Top-level keys as given, except the blocks rewritten below; in the source's order.
+  for (const auto& kv : src) {
+    const std::string k = kv.first.Scalar();
+    if (k == "vehicle" || k == "rig" || k == "feel" || k == "road" || k == "link" ||
+        k == "driver" || k == "name" || k == "dt_s" || k == "controller_period_s") {
+      continue;
+    }
+    out[k] = YAML::Clone(kv.second);
+  }
+  out["name"] = sc.name;
+  out["dt_s"] = YAML::Load(Number(sc.dt_s));
+  if (sc.controller_period_s > 0) {
+    out["controller_period_s"] = YAML::Load(Number(sc.controller_period_s));
+  }
+  YAML::Node link(YAML::NodeType::Map);
+  link["delay_s"] = YAML::Load(Number(sc.link_delay_s));
+  out["link"] = link;
+
+  // The road: one mu, the curbs. The rig's rack carries the curbs as its obstacle limits.
+  YAML::Node road(YAML::NodeType::Map);
+  road["friction_coefficient"] = YAML::Load(Number(sc.vehicle.friction_coefficient));
+  road["curb_min_pinion_rad"] = YAML::Load(Number(sc.rig.rack.obstacle_min_rad));
+  road["curb_max_pinion_rad"] = YAML::Load(Number(sc.rig.rack.obstacle_max_rad));
+  out["road"] = road;
+
+  // Vehicle: the model, the speed as given, every parameter but the road's mu.
+  YAML::Node vehicle = MapWithout(FindPath(src, {"vehicle"}), {"params", "set"});
+  vehicle["model"] = sc.vehicle_model;
+  YAML::Node vset = config::ToYaml(sc.vehicle);
+  vset.remove("friction_coefficient");
+  vehicle["set"] = vset;
+  out["vehicle"] = vehicle;
+
+  YAML::Node rig = MapWithout(FindPath(src, {"rig"}), {"params", "set"});
+  rig["initial_wheel_angle_rad"] = YAML::Load(Number(sc.initial_wheel_angle_rad));
+  YAML::Node rset = config::ToYaml(sc.rig);
+  if (rset["rack"]) {
+    rset["rack"].remove("obstacle_min_rad");
+    rset["rack"].remove("obstacle_max_rad");
+  }
+  rig["set"] = rset;
+  out["rig"] = rig;
+
+  // Feel: every parameter (its features and its own mu included, so a mis-estimated mu stays).
+  YAML::Node feel = MapWithout(FindPath(src, {"feel"}), {"params", "set", "features"});
+  feel["set"] = config::ToYaml(sc.feel);
+  out["feel"] = feel;
+
+  // Driver: as given, with track files made absolute.
+  const YAML::Node driver = FindPath(src, {"driver"});
+  if (driver.IsDefined() && driver.IsSequence()) {
+    YAML::Node d(YAML::NodeType::Sequence);
+    for (const auto& phase : driver) {
+      YAML::Node ph = YAML::Clone(phase);
+      if (ph.IsMap() && ph["track"] && ph["track"].IsScalar()) {
+        ph["track"] = std::filesystem::absolute(Resolve(sc.file, ph["track"].Scalar()))
+                          .lexically_normal()
+                          .string();
+      }
+      d.push_back(ph);
+    }
+    out["driver"] = d;
+  }
+  YAML::Emitter e;
+  e << out;
+  if (!e.good()) throw ConfigError(sc.file + ": cannot write the resolved scenario: " + e.GetLastError());
+  return std::string("# Resolved by steerfeel from ") + sc.file +
+         ": every parameter after defaults, params files and --set.\n" + e.c_str() + "\n";
 }
 
 }  // namespace steerfeel::sim

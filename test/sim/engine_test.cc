@@ -292,6 +292,43 @@ TEST(Runner, AFaultFailsTheRunEvenWithoutExpectations) {
   EXPECT_NE(r.fault.find("feel_fault"), std::string::npos) << r.fault;
 }
 
+TEST(Runner, TheResolvedScenarioReproducesTheRunBitwise) {
+  // Params files, an override, a relative track file, a low road mu and a mis-estimating
+  // generator: the resolved file must carry all of it.
+  const std::string dir = steerfeel::testing::TestTempDir();
+  std::filesystem::copy_file(STEERFEEL_SOURCE_DIR "/config/tracks/short_track.csv",
+                             dir + "/track.csv",
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string file = Write(
+      "resolve.yaml",
+      "name: resolve_case\nduration_s: 3\n"
+      "vehicle: {params: " STEERFEEL_SOURCE_DIR "/config/vehicle/volvo_v60.yaml, speed_kmh: 40}\n"
+      "rig: {params: " STEERFEEL_SOURCE_DIR "/config/rig/thesis_rig.yaml}\n"
+      "feel: {params: " STEERFEEL_SOURCE_DIR "/config/feel/thesis.yaml, features: all,"
+      " set: {understeer: {friction_coefficient: 0.8}}}\n"
+      "road: {friction_coefficient: 0.5, curb_max_pinion_rad: 4}\n"
+      "driver: [{type: path_following, track: track.csv, lookahead_time_s: 0.8}]\n");
+  const Scenario s = LoadScenario(file, {"rig.set.column.damping_Nms_per_rad=0.0123"});
+  RunOptions opt;
+  const RunResult a = RunScenario(s, dir + "/a", opt);
+  ASSERT_TRUE(a.error.empty()) << a.error;
+  const std::string resolved = dir + "/a/resolve_case/scenario.resolved.yaml";
+  ASSERT_TRUE(std::filesystem::exists(resolved));
+  const Scenario again = LoadScenario(resolved);
+  EXPECT_EQ(again.rig.column.damping_Nms_per_rad, 0.0123);     // the override
+  EXPECT_EQ(again.vehicle.friction_coefficient, 0.5);          // the road
+  EXPECT_EQ(again.feel.understeer.friction_coefficient, 0.8);  // the generator's own mu
+  EXPECT_EQ(again.rig.rack.obstacle_max_rad, 4.0);
+  EXPECT_EQ(again.vehicle.wheelbase_m, 2.872);                 // from the params file
+  const RunResult b = RunScenario(again, dir + "/b", opt);
+  ASSERT_TRUE(b.error.empty()) << b.error;
+  std::stringstream ra, rb;
+  ra << std::ifstream(dir + "/a/resolve_case/run.csv").rdbuf();
+  rb << std::ifstream(dir + "/b/resolve_case/run.csv").rdbuf();
+  EXPECT_GT(ra.str().size(), 100000u);
+  EXPECT_TRUE(ra.str() == rb.str()) << "run.csv differs when run from the resolved scenario";
+}
+
 TEST(Runner, WritesRunFilesAndFailsAFailedExpectation) {
   const std::string dir = steerfeel::testing::TestTempDir() + "/runner_out";
   std::filesystem::remove_all(dir);

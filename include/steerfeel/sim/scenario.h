@@ -84,7 +84,18 @@ struct Scenario {
 
   std::vector<DriverPhaseSpec> driver;
   std::vector<Expectation> expect;
+
+  /// The scenario's YAML after the --set overrides (for ResolvedScenarioYaml()); null when the
+  /// scenario was built in code.
+  YAML::Node source;
 };
+
+/// The scenario with every parameter written out: the feel, rig and vehicle parameters after
+/// defaults, params files and overrides (their field lists, shortest round-trip numbers), the
+/// road, the link and the rates, and every other key as given, paths made absolute. Loading
+/// it gives a scenario that reproduces the run bitwise. @throws config::ConfigError if the
+/// scenario has no source (built in code).
+std::string ResolvedScenarioYaml(const Scenario& sc);
 
 /// Reads a scenario file; `overrides` are "dotted.key=value" pairs applied to the YAML before
 /// it is interpreted (the --set option of steerfeel-sim; the value is parsed as YAML).
