@@ -51,14 +51,15 @@ void Rig::Reset(double wheel_angle_rad, double pinion_angle_rad) {
   rack_.Reset(pinion_angle_rad);
   last_pinion_reference_rad_ = rack_.angle_rad();
   out_ = RigOutput{};
-  FillOutputs(-cogging_.Torque_Nm(gearbox_.MotorAngle_rad(wheel)));
+  UpdateCogging();
+  FillOutputs(-cogging_now_Nm_);
 }
 
 void Rig::SetWheelState(double angle_rad, double rate_rads) {
   column_.SetState(angle_rad, rate_rads);
   encoder_.Reset(angle_rad);
-  FillOutputs(actuator_.wheel_torque_Nm() -
-              cogging_.Torque_Nm(gearbox_.MotorAngle_rad(angle_rad)));
+  UpdateCogging();
+  FillOutputs(actuator_.wheel_torque_Nm() - cogging_now_Nm_);
 }
 
 void Rig::SetObstacles(double min_rad, double max_rad) {
@@ -86,16 +87,20 @@ const RigOutput& Rig::Step(const RigInput& in, double dt_s) {
   last_pinion_reference_rad_ = pinion_ref;
 
   const double tau_act = actuator_.Step(ref, dt_s);
-  const double tau_cog = cogging_.Torque_Nm(gearbox_.MotorAngle_rad(column_.angle_rad()));
+  const double tau_cog = cogging_now_Nm_;  // at the column angle the step starts from
   column_.Step(driver - tau_act + tau_cog, dt_s);  // eq. 3.1
   encoder_.Step(column_.angle_rad(), dt_s);
-  const double tau_cog_new = cogging_.Torque_Nm(gearbox_.MotorAngle_rad(column_.angle_rad()));
-  const double tau_est = estimator_.Estimate(tau_act, tau_cog_new);
+  UpdateCogging();  // at the new angle: for the estimator, the output and the next step
+  const double tau_est = estimator_.Estimate(tau_act, cogging_now_Nm_);
   rack_.Step(pinion_ref, load, dt_s);
 
   FillOutputs(tau_est);
   out_.faults = faults;
   return out_;
+}
+
+void Rig::UpdateCogging() {
+  cogging_now_Nm_ = cogging_.Torque_Nm(gearbox_.MotorAngle_rad(column_.angle_rad()));
 }
 
 void Rig::FillOutputs(double estimated_torque_Nm) {
@@ -108,7 +113,7 @@ void Rig::FillOutputs(double estimated_torque_Nm) {
   out_.actuator_torque_Nm = actuator_.wheel_torque_Nm();
   out_.motor_torque_Nm = actuator_.motor_torque_Nm();
   out_.actuator_limited = actuator_.limited();
-  out_.cogging_torque_Nm = cogging_.Torque_Nm(gearbox_.MotorAngle_rad(column_.angle_rad()));
+  out_.cogging_torque_Nm = cogging_now_Nm_;
   out_.estimated_torque_Nm = estimated_torque_Nm;
   out_.friction_torque_Nm = column_.friction_torque_Nm();
   out_.pinion_angle_rad = rack_.angle_rad();

@@ -133,6 +133,8 @@ class Rig {
 
  private:
   void FillOutputs(double estimated_torque_Nm);
+  // Recomputes cogging_now_Nm_ from the column angle; called whenever that angle changes.
+  void UpdateCogging();
   RigParams p_;
   Gearbox gearbox_;
   Column column_;
@@ -142,6 +144,10 @@ class Rig {
   TorqueEstimator estimator_;
   RackActuator rack_;
   double last_pinion_reference_rad_ = 0.0;
+  // Cogging torque at the column's current angle. The column moves only in Step, Reset and
+  // SetWheelState, which all refresh it, so each step evaluates the cosines once instead of
+  // three times (start-of-step torque, estimator, output) with bitwise the same values.
+  double cogging_now_Nm_ = 0.0;
   RigOutput out_;
 };
 
