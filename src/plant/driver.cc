@@ -176,7 +176,7 @@ double HandArm::step(double ref_angle_rad, double ref_rate_rads, double angle_ra
   const double sat = std::clamp(cmd, -p_.max_torque_Nm, p_.max_torque_Nm);
   saturated_ = sat != cmd;
   // The lag output is a convex combination of bounded values, so it stays within the limit.
-  torque_Nm_ = FirstOrderLagStep(torque_Nm_, sat, p_.lag_time_constant_s, dt_s);
+  torque_Nm_ = FirstOrderLagStep(torque_Nm_, sat, p_.lag_time_constant_s, dt_s, lag_gain_);
   return torque_Nm_;
 }
 
@@ -343,7 +343,8 @@ double PathFollowingPhase::torque(const DriverObservation& obs, double dt_s) {
   const double desired_wheel =
       desired_road_rad_ * obs.steering_gear_ratio * obs.steering_ratio;
   double ref_rate = 0.0;
-  ref_angle_rad_ = FirstOrderLagStep(ref_angle_rad_, desired_wheel, p_.reference_lag_s, dt_s);
+  ref_angle_rad_ = FirstOrderLagStep(ref_angle_rad_, desired_wheel, p_.reference_lag_s, dt_s,
+                                     ref_lag_gain_);
   if (p_.reference_lag_s > 0.0) ref_rate = (desired_wheel - ref_angle_rad_) / p_.reference_lag_s;
   return arm_.step(ref_angle_rad_, ref_rate, obs.wheel_angle_rad, obs.wheel_rate_rads, dt_s);
 }

@@ -61,7 +61,7 @@ void Encoder::Step(double wheel_angle_rad, double dt_s) {
   const double raw = span_s > 0.0 ? static_cast<double>(counts_ - hist_counts_[oldest]) *
                                         wheel_step_rad_ / span_s
                                   : 0.0;
-  rate_rads_ = FirstOrderLagStep(rate_rads_, raw, p_.speed_filter_time_constant_s, dt_s);
+  rate_rads_ = FirstOrderLagStep(rate_rads_, raw, p_.speed_filter_time_constant_s, dt_s, lag_gain_);
 }
 
 }  // namespace steerfeel::plant

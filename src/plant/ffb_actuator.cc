@@ -47,7 +47,8 @@ double FfbActuator::Step(double ref_torque_Nm, double dt_s) {
   const double lim = p_.max_motor_torque_Nm;
   limited_ = std::abs(cmd) > lim;
   const double clipped = std::clamp(cmd, -lim, lim);
-  motor_torque_Nm_ = FirstOrderLagStep(motor_torque_Nm_, clipped, p_.torque_time_constant_s, dt_s);
+  motor_torque_Nm_ = FirstOrderLagStep(motor_torque_Nm_, clipped, p_.torque_time_constant_s, dt_s,
+                                       lag_gain_);
   return wheel_torque_Nm();
 }
 

@@ -59,7 +59,7 @@ StandstillOutput StandstillFriction::Step(double road_wheel_angle_rad, double sp
   // Rolling lays down fresh, untwisted tread: the patch follows the wheel over sigma of travel.
   if (v > 0.0 && p_.twist_relaxation_length_m > 0.0) {
     patch_angle_rad_ = FirstOrderLagStep(patch_angle_rad_, road_wheel_angle_rad,
-                                         p_.twist_relaxation_length_m / v, dt_s);
+                                         p_.twist_relaxation_length_m / v, dt_s, lag_gain_);
   } else if (v > 0.0) {
     patch_angle_rad_ = road_wheel_angle_rad;
   }

@@ -107,7 +107,7 @@ double SlipLag::Step(double steady_slip_rad, double speed_mps, double dt_s) {
   if (!Finite(steady_slip_rad) || !Finite(speed_mps) || !Finite(dt_s) || dt_s < 0.0) {
     return slip_rad_;
   }
-  slip_rad_ = FirstOrderLagStep(slip_rad_, steady_slip_rad, TimeConstant(speed_mps), dt_s);
+  slip_rad_ = FirstOrderLagStep(slip_rad_, steady_slip_rad, TimeConstant(speed_mps), dt_s, lag_gain_);
   return slip_rad_;
 }
 

@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 
+#include "steerfeel/plant/lag_gain.h"
 #include "steerfeel/plant/track.h"
 
 namespace steerfeel::plant {
@@ -178,6 +179,7 @@ class HandArm {
   HandArmParams p_;
   double torque_Nm_ = 0.0;
   bool saturated_ = false;
+  LagGain lag_gain_;
 };
 
 /// Ramp steer (chapter 5): from start_angle_rad (default: the wheel angle at the phase start)
@@ -312,6 +314,7 @@ class PathFollowingPhase final : public DriverPhase {
   double s_m_ = 0.0;
   double desired_road_rad_ = 0.0;
   double ref_angle_rad_ = 0.0;
+  LagGain ref_lag_gain_;
   double lateral_error_m_ = 0.0;
 };
 

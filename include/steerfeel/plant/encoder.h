@@ -15,6 +15,8 @@
 #include <array>
 #include <cstdint>
 
+#include "steerfeel/plant/lag_gain.h"
+
 namespace steerfeel::plant {
 
 struct EncoderParams {
@@ -58,6 +60,7 @@ class Encoder {
   double wheel_step_rad_;
   std::int64_t counts_ = 0;
   double rate_rads_ = 0.0;
+  LagGain lag_gain_;
   // Ring of the last window+1 (time, counts) samples; time accumulates the dt passed in.
   std::array<std::int64_t, kMaxWindowSamples + 1> hist_counts_{};
   std::array<double, kMaxWindowSamples + 1> hist_time_s_{};

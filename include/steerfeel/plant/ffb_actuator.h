@@ -19,6 +19,8 @@
 #include <cstdint>
 #include <random>
 
+#include "steerfeel/plant/lag_gain.h"
+
 namespace steerfeel::plant {
 
 struct GearboxParams {
@@ -94,6 +96,7 @@ class FfbActuator {
   Gearbox gearbox_;
   double motor_torque_Nm_ = 0.0;
   bool limited_ = false;
+  LagGain lag_gain_;
 };
 
 /// The actuator's integrated torque estimator as the thesis plots it ("estimated torque"): the

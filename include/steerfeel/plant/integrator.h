@@ -20,6 +20,8 @@
 
 #include <Eigen/Core>
 
+#include "steerfeel/plant/lag_gain.h"
+
 namespace steerfeel::plant {
 
 template <int N>
@@ -41,6 +43,12 @@ inline double FirstOrderLagStep(double y, double u, double tau_s, double dt_s) {
   if (!(tau_s > 0.0)) return u;
   const double k = 1.0 - std::exp(-dt_s / tau_s);
   return y + k * (u - y);
+}
+
+/// FirstOrderLagStep with the gain taken from (and kept in) `gain`: the same result.
+inline double FirstOrderLagStep(double y, double u, double tau_s, double dt_s, LagGain& gain) {
+  if (!(tau_s > 0.0)) return u;
+  return y + gain(tau_s, dt_s) * (u - y);
 }
 
 /// One semi-implicit Euler step of a first-order system x' = f(x, t) split as

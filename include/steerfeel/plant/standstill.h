@@ -14,6 +14,8 @@
 
 #include <string>
 
+#include "steerfeel/plant/lag_gain.h"
+
 namespace steerfeel::plant {
 
 struct StandstillParams {
@@ -64,6 +66,7 @@ class StandstillFriction {
  private:
   StandstillParams p_;
   double patch_angle_rad_ = 0.0;
+  LagGain lag_gain_;
 };
 
 }  // namespace steerfeel::plant

@@ -11,6 +11,8 @@
 
 #include <string>
 
+#include "steerfeel/plant/lag_gain.h"
+
 namespace steerfeel::plant {
 
 /// Magic Formula coefficients and trails of one axle. Defaults: front axle of the Volvo V60
@@ -80,6 +82,7 @@ class SlipLag {
   double sigma_m_;
   double min_speed_mps_;
   double slip_rad_ = 0.0;
+  LagGain lag_gain_;
 };
 
 }  // namespace steerfeel::plant
