@@ -69,6 +69,7 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
   }
 
   State& s = state_;
+  Cache& c = cache_;
   const double x = in.pinion_angle_rad;
   const double w = in.pinion_rate_rads;
   const double v = std::abs(in.vehicle_speed_mps);
@@ -108,17 +109,17 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
   //     understeer (4.6-4.7). -------------------------------------------------------------
   const bool base_on = on(Feature::kBaseTorque);
   // Everything that depends on the speed alone is recomputed only when the speed changes.
-  if (!(v == s.speed_cache_mps)) {
-    s.speed_cache_mps = v;
-    s.base_curve = MakeBaseCurve(p.base, v);
-    s.slip_start_rad = SlipStartPinionRad(p.understeer, v);
+  if (!(v == c.speed_cache_mps)) {
+    c.speed_cache_mps = v;
+    c.base_curve = MakeBaseCurve(p.base, v);
+    c.slip_start_rad = SlipStartPinionRad(p.understeer, v);
     const OnCentreDampingParams& dp = p.on_centre_damping;
     const double a6 = (dp.alpha_Nms_per_rad - dp.beta_Nms_per_rad) /
                       (dp.alpha_speed_kmh - dp.beta_speed_kmh);  // eq. 4.11a (any two speeds)
     const double b6 = dp.beta_Nms_per_rad - a6 * dp.beta_speed_kmh;  // eq. 4.11b
-    s.on_centre_a5 = a6 * v * detail::kMpsToKmh + b6;                      // eq. 4.12
+    c.on_centre_a5 = a6 * v * detail::kMpsToKmh + b6;                      // eq. 4.12
   }
-  const BaseCurve& b0 = s.base_curve;
+  const BaseCurve& b0 = c.base_curve;
   double y2_offset = 0.0;
   if (base_on && on(Feature::kReturnFrictionComp)) {
     // Away from the centre y2 is lowered, towards it raised, by T_fricComp (4.6).
@@ -130,7 +131,7 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
 
   const UndersteerParams& up = p.understeer;
   const bool understeer_on = base_on && on(Feature::kUndersteer);
-  const double x_ss = understeer_on ? s.slip_start_rad : std::numeric_limits<double>::infinity();
+  const double x_ss = understeer_on ? c.slip_start_rad : std::numeric_limits<double>::infinity();
   const double x_se = up.slip_end_factor * x_ss;
   out.x_slip_start_rad = x_ss;
   // Positions of understeer and end-stop stay fixed under a shift (4.5): they use pos itself.
@@ -242,9 +243,9 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
     const OnCentreDampingParams& dp = p.on_centre_damping;
     // Never below c5 (4.4.1); with a5 <= 0 (below beta's speed) that is all there is, and the
     // Gaussian need not be evaluated.
-    const double b = s.on_centre_a5 <= 0.0
+    const double b = c.on_centre_a5 <= 0.0
                          ? dp.c5_Nms_per_rad
-                         : s.on_centre_a5 * std::exp(-dp.b5_per_rad2 * xs * xs) + dp.c5_Nms_per_rad;
+                         : c.on_centre_a5 * std::exp(-dp.b5_per_rad2 * xs * xs) + dp.c5_Nms_per_rad;
     contrib(Feature::kOnCentreDamping) = wm * b * w;
   }
   if (on(Feature::kEndStopDamping) && stop_depth > 0.0) {
@@ -284,13 +285,13 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
   const VelocityLimiterParams& lp = p.velocity_limiter;
   if (on(Feature::kVelocityLimiterPi)) {
     const double raw_accel = s.first_step ? 0.0 : (w - s.prev_rate_rads) / dt_s;
-    if (dt_s != s.accel_filter_dt_s) {  // the filter gain depends on dt only: cache it
-      s.accel_filter_dt_s = dt_s;
-      s.accel_filter_gain = lp.pi_accel_filter_s > 0.0
+    if (dt_s != c.accel_filter_dt_s) {  // the filter gain depends on dt only: cache it
+      c.accel_filter_dt_s = dt_s;
+      c.accel_filter_gain = lp.pi_accel_filter_s > 0.0
                                 ? 1.0 - std::exp(-dt_s / lp.pi_accel_filter_s)
                                 : 1.0;
     }
-    s.accel_filtered_rads2 += s.accel_filter_gain * (raw_accel - s.accel_filtered_rads2);
+    s.accel_filtered_rads2 += c.accel_filter_gain * (raw_accel - s.accel_filtered_rads2);
   }
   if (on(Feature::kVelocityLimiterPi)) {
     // PI on the wheel acceleration with set-point 0, active above pi_active_rads.

@@ -61,7 +61,9 @@ class FeelModel {
   /// the state untouched (the slew limiter restarts from zero).
   FeelOutput step(const FeelInput& in, double dt_s) noexcept;
 
-  /// Back to the initial state (as constructed).
+  /// Back to the initial state (as constructed). Keeps the values cached from the parameters
+  /// and the speed or dt alone (they do not depend on the state), so the first step after a
+  /// reset is as cheap as any other and gives bitwise what a new model's first step gives.
   void reset() noexcept;
 
   const FeelParams& params() const { return params_; }
@@ -80,11 +82,15 @@ class FeelModel {
     double rack_prediction_rad = 0.0;
     double prev_rate_rads = 0.0;
     double accel_filtered_rads2 = 0.0;
-    double accel_filter_dt_s = 0.0;    // dt the cached gain below was computed for
-    double accel_filter_gain = 1.0;
     double pi_integral_rads = 0.0;
     bool pi_active = false;
     double prev_output_Nm = 0.0;
+  };
+  // Functions of the (fixed) parameters and the speed or dt alone, not of the state: reset()
+  // leaves them alone.
+  struct Cache {
+    double accel_filter_dt_s = 0.0;    // dt the cached gain below was computed for
+    double accel_filter_gain = 1.0;
     // Values of the speed alone, cached for the speed they were computed at.
     double speed_cache_mps = std::numeric_limits<double>::quiet_NaN();
     BaseCurve base_curve;
@@ -94,6 +100,7 @@ class FeelModel {
 
   FeelParams params_;
   State state_;
+  Cache cache_;
 };
 
 }  // namespace steerfeel::feel
