@@ -18,6 +18,9 @@ double Sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 // tanh through expm1: same value to a few ulp, about a third of libm's tanh cost here, and
 // exactly odd (computed on |x|).
 double Tanh(double x) {
+  // tanh(+-0) = +-0: what the formula below gives (expm1(0) = +0, copysign(+0, x) = x), without
+  // the expm1. The zero-rate curve column asks for it at every step.
+  if (x == 0.0) return x;
   const double ax = std::abs(x);
   if (ax > 20.0) return std::copysign(1.0, x);
   const double e = std::expm1(2.0 * ax);
@@ -118,6 +121,7 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
                       (dp.alpha_speed_kmh - dp.beta_speed_kmh);  // eq. 4.11a (any two speeds)
     const double b6 = dp.beta_Nms_per_rad - a6 * dp.beta_speed_kmh;  // eq. 4.11b
     c.on_centre_a5 = a6 * v * detail::kMpsToKmh + b6;                      // eq. 4.12
+    c.on_centre_b_finite = std::isfinite(c.on_centre_a5 + dp.c5_Nms_per_rad);
   }
   const BaseCurve& b0 = c.base_curve;
   double y2_offset = 0.0;
@@ -243,8 +247,13 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
     const OnCentreDampingParams& dp = p.on_centre_damping;
     // Never below c5 (4.4.1); with a5 <= 0 (below beta's speed) that is all there is, and the
     // Gaussian need not be evaluated.
-    const double b = c.on_centre_a5 <= 0.0
-                         ? dp.c5_Nms_per_rad
+    // At a rate of exactly +-0 (a wheel at rest, the zero-rate curve column) and a5 > 0,
+    // wm * b * w is +-0 with the sign of w for every finite b >= 0: here 0 <= wm <= 1 and
+    // 0 <= b <= a5 + c5 < inf (b5, c5 >= 0), so b = +0 gives bitwise the same term without the
+    // Gaussian.
+    const double b = c.on_centre_a5 <= 0.0 ? dp.c5_Nms_per_rad
+                     : (w == 0.0 && c.on_centre_b_finite)
+                         ? 0.0
                          : c.on_centre_a5 * std::exp(-dp.b5_per_rad2 * xs * xs) + dp.c5_Nms_per_rad;
     contrib(Feature::kOnCentreDamping) = wm * b * w;
   }

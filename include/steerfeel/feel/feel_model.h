@@ -96,6 +96,7 @@ class FeelModel {
     BaseCurve base_curve;
     double slip_start_rad = 0.0;
     double on_centre_a5 = 0.0;
+    bool on_centre_b_finite = false;  // a5 + c5 finite: the damping gain b is finite
   };
 
   FeelParams params_;
