@@ -85,7 +85,18 @@ SingleTrackVehicle::SingleTrackVehicle(const VehicleParams& params)
       rear_(p_.rear_tire),
       lag_front_(p_.front_tire.relaxation_length_m, p_.relaxation_min_speed_mps),
       lag_rear_(p_.rear_tire.relaxation_length_m, p_.relaxation_min_speed_mps),
-      standstill_(p_.standstill) {
+      standstill_(p_.standstill),
+      fzf_(p_.FrontAxleLoad()),
+      fzr_(p_.RearAxleLoad()),
+      // The numerator of the stiffest eigenvalue estimate in Step (a function of the
+      // parameters alone; Step divides it by |u|).
+      rate_times_speed_((front_.CorneringStiffness(fzf_) + rear_.CorneringStiffness(fzr_)) /
+                            p_.mass_kg +
+                        (p_.cg_to_front_axle_m * p_.cg_to_front_axle_m *
+                             front_.CorneringStiffness(fzf_) +
+                         p_.cg_to_rear_axle_m * p_.cg_to_rear_axle_m *
+                             rear_.CorneringStiffness(fzr_)) /
+                            p_.yaw_inertia_kgm2) {
   Reset();
 }
 
@@ -128,8 +139,8 @@ const VehicleOutput& SingleTrackVehicle::Step(const VehicleInput& in, double dt_
   const double u = in.speed_mps;
   const double abs_u = std::abs(u);
   const double mu = p_.friction_coefficient * std::max(0.0, in.friction_scale);
-  const double fzf = p_.FrontAxleLoad();
-  const double fzr = p_.RearAxleLoad();
+  const double fzf = fzf_;
+  const double fzr = fzr_;
   const double delta = std::clamp(in.pinion_angle_rad / p_.steering_gear_ratio,
                                   -p_.max_road_wheel_angle_rad, p_.max_road_wheel_angle_rad);
   const double cos_d = std::cos(delta);
@@ -139,8 +150,25 @@ const VehicleOutput& SingleTrackVehicle::Step(const VehicleInput& in, double dt_
   // Kinematic bicycle (no slip on either axle): r = u tan(delta) / L, v_y = b r.
   const double r_kin = u * tan_d / L;
   const double vy_kin = b * r_kin;
-  const double w_dyn = SmoothStep((abs_u - p_.kinematic_blend_low_mps) /
-                                  (p_.kinematic_blend_high_mps - p_.kinematic_blend_low_mps));
+  // The blend weight and the sub-step count depend on |u| and dt alone: recomputed only when
+  // they change (the same expressions, so the same values).
+  if (!(abs_u == speed_cache_.abs_u && dt_s == speed_cache_.dt_s)) {
+    speed_cache_.abs_u = abs_u;
+    speed_cache_.dt_s = dt_s;
+    speed_cache_.w_dyn =
+        SmoothStep((abs_u - p_.kinematic_blend_low_mps) /
+                   (p_.kinematic_blend_high_mps - p_.kinematic_blend_low_mps));
+    if (abs_u > p_.kinematic_blend_low_mps) {
+      const double rate = rate_times_speed_ / abs_u;
+      int n = static_cast<int>(std::ceil(dt_s * rate / kMaxStepTimesRate));
+      speed_cache_.substep_limited = n > kMaxSubsteps;
+      if (n > kMaxSubsteps) n = kMaxSubsteps;
+      n = std::max(n, 1);
+      speed_cache_.substeps = n;
+      speed_cache_.h = dt_s / n;
+    }
+  }
+  const double w_dyn = speed_cache_.w_dyn;
 
   double ff = 0.0;  // front / rear axle lateral forces of the dynamic model [N]
   double fr = 0.0;
@@ -152,16 +180,9 @@ const VehicleOutput& SingleTrackVehicle::Step(const VehicleInput& in, double dt_
     lag_front_.Reset();
     lag_rear_.Reset();
   } else {
-    const double cf = front_.CorneringStiffness(fzf);
-    const double cr = rear_.CorneringStiffness(fzr);
-    const double rate = ((cf + cr) / m + (a * a * cf + b * b * cr) / iz) / abs_u;
-    int n = static_cast<int>(std::ceil(dt_s * rate / kMaxStepTimesRate));
-    if (n > kMaxSubsteps) {
-      n = kMaxSubsteps;
-      status |= kVehicleSubstepLimit;
-    }
-    n = std::max(n, 1);
-    const double h = dt_s / n;
+    const int n = speed_cache_.substeps;
+    if (speed_cache_.substep_limited) status |= kVehicleSubstepLimit;
+    const double h = speed_cache_.h;
     for (int i = 0; i < n; ++i) {
       // Slip angles from the wheel-frame velocities; |v_x| makes them valid in reverse too.
       const double vfy = vy_mps_ + a * r_rads_;
@@ -193,7 +214,13 @@ const VehicleOutput& SingleTrackVehicle::Step(const VehicleInput& in, double dt_
   const double w_kin = 1.0 - w_dyn;
   const double vy = w_dyn * vy_mps_ + w_kin * vy_kin;
   o.yaw_rate_rads = w_dyn * r_rads_ + w_kin * r_kin;
-  const double beta_kin = std::atan(b * tan_d / L) * (u < 0.0 ? -1.0 : 1.0);
+  // With w_kin = +0 (the dynamic model alone) only the sign of beta_kin reaches the result
+  // (w_kin * beta_kin is +-0): atan keeps the sign of its argument, so copysign gives the
+  // same bits without the atan. (|delta| <= 1.2 < pi/2, so tan_d is finite.)
+  const double beta_kin_arg = b * tan_d / L;
+  const double beta_kin = (w_kin == 0.0 ? std::copysign(1.0, beta_kin_arg)
+                                        : std::atan(beta_kin_arg)) *
+                          (u < 0.0 ? -1.0 : 1.0);
   const double beta_dyn = abs_u > 0.0 ? std::atan2(vy_mps_, abs_u) : 0.0;
   o.sideslip_rad = w_dyn * beta_dyn + w_kin * beta_kin;
   o.slip_front_rad = w_dyn * lag_front_.value();

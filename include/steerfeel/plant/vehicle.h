@@ -123,6 +123,19 @@ class SingleTrackVehicle {
   double x_m_ = 0.0;
   double y_m_ = 0.0;
   double psi_rad_ = 0.0;
+  // Functions of the parameters alone (set in the constructor).
+  double fzf_;               // FrontAxleLoad()
+  double fzr_;               // RearAxleLoad()
+  double rate_times_speed_;  // |u| times the sub-step rate estimate of Step
+  // Functions of |u| and dt alone, kept for the last (|u|, dt) seen.
+  struct SpeedCache {
+    double abs_u = -1.0;  // none yet (|u| >= 0)
+    double dt_s = -1.0;
+    double w_dyn = 0.0;
+    int substeps = 1;
+    bool substep_limited = false;
+    double h = 0.0;
+  } speed_cache_;
   VehicleOutput out_;
 };
 
