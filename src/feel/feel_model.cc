@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "steerfeel/feel/base_torque.h"
 
 namespace steerfeel::feel {
@@ -25,6 +29,27 @@ double Tanh(double x) {
   if (ax > 20.0) return std::copysign(1.0, x);
   const double e = std::expm1(2.0 * ax);
   return std::copysign(e / (e + 2.0), x);
+}
+
+// Bit i set iff c[i] != 0.0 (so NaN counts as non-zero, -0 as zero).
+std::uint32_t NonZeroBits(const std::array<double, kFeatureCount>& c) {
+  std::uint32_t bits = 0;
+#if defined(__SSE2__)
+  // Two contributions per compare: cmpneq_pd is the unordered "not equal" of C++'s !=.
+  static_assert(kFeatureCount % 2 == 0);
+  const __m128d zero = _mm_setzero_pd();
+#pragma GCC unroll 9
+  for (std::size_t i = 0; i < kFeatureCount; i += 2) {
+    const __m128d ne = _mm_cmpneq_pd(_mm_loadu_pd(&c[i]), zero);
+    bits |= static_cast<std::uint32_t>(_mm_movemask_pd(ne)) << i;
+  }
+#else
+#pragma GCC unroll 18
+  for (std::size_t i = 0; i < kFeatureCount; ++i) {
+    bits |= static_cast<std::uint32_t>(c[i] != 0.0) << i;
+  }
+#endif
+  return bits;
 }
 
 double SmoothStep(double s) {
@@ -335,13 +360,9 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
 
   // --- Sum and final stage: saturate, slew-limit, never pass on a non-finite value. -------
   double request = 0.0;
-  std::uint32_t nonzero = 0;
-#pragma GCC unroll 18  // a fixed 18: unrolled, each shift is a constant
-  for (std::size_t i = 0; i < kFeatureCount; ++i) {
-    request += out.contribution_Nm[i];
-    nonzero |= static_cast<std::uint32_t>(out.contribution_Nm[i] != 0.0) << i;
-  }
-  out.active = FeatureSet::FromBits(nonzero);
+#pragma GCC unroll 18  // a fixed 18: unrolled (the sum stays in index order)
+  for (std::size_t i = 0; i < kFeatureCount; ++i) request += out.contribution_Nm[i];
+  out.active = FeatureSet::FromBits(NonZeroBits(out.contribution_Nm));
   if (on(Feature::kDisplacement) && shift != 0.0) out.active.Set(Feature::kDisplacement);
   if (on(Feature::kSpeedBlend) && wm > 0.0 && wm < 1.0) out.active.Set(Feature::kSpeedBlend);
   if (on(Feature::kStationaryCapture) && stationary) out.active.Set(Feature::kStationaryCapture);
