@@ -1,5 +1,6 @@
 #include "steerfeel/plant/rig.h"
 
+#include <bit>
 #include <cmath>
 
 #include "steerfeel/plant/rig_param_check.h"
@@ -100,7 +101,14 @@ const RigOutput& Rig::Step(const RigInput& in, double dt_s) {
 }
 
 void Rig::UpdateCogging() {
-  cogging_now_Nm_ = cogging_.Torque_Nm(gearbox_.MotorAngle_rad(column_.angle_rad()));
+  // A stuck wheel keeps its angle (bit for bit): then the torque is the one already computed.
+  const double motor_angle = gearbox_.MotorAngle_rad(column_.angle_rad());
+  if (std::bit_cast<std::uint64_t>(motor_angle) ==
+      std::bit_cast<std::uint64_t>(cogging_motor_angle_rad_)) {
+    return;
+  }
+  cogging_motor_angle_rad_ = motor_angle;
+  cogging_now_Nm_ = cogging_.Torque_Nm(motor_angle);
 }
 
 void Rig::FillOutputs(double estimated_torque_Nm) {

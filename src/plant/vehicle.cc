@@ -1,6 +1,7 @@
 #include "steerfeel/plant/vehicle.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -143,8 +144,14 @@ const VehicleOutput& SingleTrackVehicle::Step(const VehicleInput& in, double dt_
   const double fzr = fzr_;
   const double delta = std::clamp(in.pinion_angle_rad / p_.steering_gear_ratio,
                                   -p_.max_road_wheel_angle_rad, p_.max_road_wheel_angle_rad);
-  const double cos_d = std::cos(delta);
-  const double sin_d = std::sin(delta);
+  // A wheel at rest keeps its angle (bit for bit): then so do its cosine and sine.
+  if (std::bit_cast<std::uint64_t>(delta) != std::bit_cast<std::uint64_t>(delta_cache_.delta)) {
+    delta_cache_.delta = delta;
+    delta_cache_.cos_d = std::cos(delta);
+    delta_cache_.sin_d = std::sin(delta);
+  }
+  const double cos_d = delta_cache_.cos_d;
+  const double sin_d = delta_cache_.sin_d;
   const double tan_d = sin_d / cos_d;
 
   // Kinematic bicycle (no slip on either axle): r = u tan(delta) / L, v_y = b r.

@@ -18,6 +18,7 @@
 // randomness is the estimator noise from the seed given to the constructor.
 
 #include <cstdint>
+#include <limits>
 
 #include "steerfeel/plant/cogging.h"
 #include "steerfeel/plant/column.h"
@@ -148,6 +149,7 @@ class Rig {
   // SetWheelState, which all refresh it, so each step evaluates the cosines once instead of
   // three times (start-of-step torque, estimator, output) with bitwise the same values.
   double cogging_now_Nm_ = 0.0;
+  double cogging_motor_angle_rad_ = std::numeric_limits<double>::quiet_NaN();  // its angle
   RigOutput out_;
 };
 

@@ -12,6 +12,7 @@
 // makes it negative (opposite to the steer angle).
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "steerfeel/plant/standstill.h"
@@ -136,6 +137,12 @@ class SingleTrackVehicle {
     bool substep_limited = false;
     double h = 0.0;
   } speed_cache_;
+  // cos and sin of the last road-wheel angle.
+  struct DeltaCache {
+    double delta = std::numeric_limits<double>::quiet_NaN();  // none yet
+    double cos_d = 0.0;
+    double sin_d = 0.0;
+  } delta_cache_;
   VehicleOutput out_;
 };
 
