@@ -280,15 +280,17 @@ double AngleTrackingPhase::torque(const DriverObservation& obs, double dt_s) {
 // ---------------------------------------------------------------------------------------------
 // Path following
 
-PurePursuitResult PurePursuit(const Track& track, const Eigen::Vector2d& rear_axle_m,
-                              double heading_rad, double lookahead_m, double wheelbase_m,
-                              std::optional<double> s_hint_m, double window_m) {
+namespace {
+
+// PurePursuit with the heading given as its cosine and sine (the caller has them already).
+PurePursuitResult PurePursuitCS(const Track& track, const Eigen::Vector2d& rear_axle_m,
+                                double c, double s, double lookahead_m, double wheelbase_m,
+                                std::optional<double> s_hint_m, double window_m) {
   PurePursuitResult out;
   out.closest = s_hint_m ? track.closest_near(rear_axle_m, *s_hint_m, window_m)
                          : track.closest(rear_axle_m);
   out.target_m = track.lookahead_point(out.closest.s_m, lookahead_m);
   const Eigen::Vector2d d = out.target_m - rear_axle_m;
-  const double c = std::cos(heading_rad), s = std::sin(heading_rad);
   const double x_v = c * d.x() + s * d.y();   // forward
   const double y_v = -s * d.x() + c * d.y();  // left
   const double dist = std::hypot(x_v, y_v);
@@ -296,6 +298,15 @@ PurePursuitResult PurePursuit(const Track& track, const Eigen::Vector2d& rear_ax
   // sin α = y_v / dist, so 2 L sin α / dist = 2 L y_v / dist².
   out.road_wheel_angle_rad = std::atan(2.0 * wheelbase_m * y_v / (dist * dist));
   return out;
+}
+
+}  // namespace
+
+PurePursuitResult PurePursuit(const Track& track, const Eigen::Vector2d& rear_axle_m,
+                              double heading_rad, double lookahead_m, double wheelbase_m,
+                              std::optional<double> s_hint_m, double window_m) {
+  return PurePursuitCS(track, rear_axle_m, std::cos(heading_rad), std::sin(heading_rad),
+                       lookahead_m, wheelbase_m, s_hint_m, window_m);
 }
 
 void PathFollowingParams::validate() const {
@@ -332,8 +343,8 @@ double PathFollowingPhase::torque(const DriverObservation& obs, double dt_s) {
   const double lookahead =
       std::max(p_.min_lookahead_m, p_.lookahead_time_s * std::abs(obs.speed_mps));
   const PurePursuitResult pp =
-      PurePursuit(*track_, rear, obs.heading_rad, lookahead, p_.wheelbase_m,
-                  have_s_ ? std::optional<double>(s_m_) : std::nullopt, p_.search_window_m);
+      PurePursuitCS(*track_, rear, c, s, lookahead, p_.wheelbase_m,
+                    have_s_ ? std::optional<double>(s_m_) : std::nullopt, p_.search_window_m);
   have_s_ = true;
   s_m_ = pp.closest.s_m;
   lateral_error_m_ = pp.closest.lateral_offset_m;

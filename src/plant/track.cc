@@ -115,6 +115,12 @@ Track::Track(std::vector<Eigen::Vector2d> points_m, bool closed)
     if (!closed_ && (i == 0 || i + 1 == n)) continue;
     kappa_[i] = MengerCurvature(points_[(i + n - 1) % n], points_[i], points_[(i + 1) % n]);
   }
+  seg_d_.resize(nseg);
+  seg_len2_.resize(nseg);
+  for (std::size_t i = 0; i < nseg; ++i) {
+    seg_d_[i] = points_[(i + 1) % n] - points_[i];
+    seg_len2_[i] = seg_d_[i].squaredNorm();
+  }
 }
 
 Track Track::FromCsv(const std::string& path, bool closed) {
@@ -247,8 +253,8 @@ double Track::total_heading_change_rad() const {
 void Track::project_on_segment(const Eigen::Vector2d& p_m, std::size_t seg,
                                ClosestPoint& best) const {
   const Eigen::Vector2d& a = points_[seg];
-  const Eigen::Vector2d d = points_[(seg + 1) % points_.size()] - a;
-  const double len2 = d.squaredNorm();
+  const Eigen::Vector2d& d = seg_d_[seg];  // points_[(seg + 1) % n] - a
+  const double len2 = seg_len2_[seg];      // d.squaredNorm()
   const double t = std::clamp((p_m - a).dot(d) / len2, 0.0, 1.0);
   const Eigen::Vector2d foot = a + t * d;
   const double dist = (p_m - foot).norm();

@@ -105,6 +105,10 @@ class Track {
   std::vector<Eigen::Vector2d> points_;
   std::vector<double> s_;      // cumulative arc length at vertices, plus the closing vertex
   std::vector<double> kappa_;  // Menger curvature per vertex
+  // Per segment i, from vertex i to the next: its vector and that vector's squared length
+  // (what project_on_segment needs, computed once).
+  std::vector<Eigen::Vector2d> seg_d_;
+  std::vector<double> seg_len2_;
   bool closed_ = true;
 };
 
