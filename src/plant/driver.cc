@@ -282,14 +282,16 @@ double AngleTrackingPhase::torque(const DriverObservation& obs, double dt_s) {
 
 namespace {
 
-// PurePursuit with the heading given as its cosine and sine (the caller has them already).
+// PurePursuit with the heading given as its cosine and sine (the caller has them already) and
+// a segment hint for the closest-point search (it changes the cost, not the result).
 PurePursuitResult PurePursuitCS(const Track& track, const Eigen::Vector2d& rear_axle_m,
                                 double c, double s, double lookahead_m, double wheelbase_m,
-                                std::optional<double> s_hint_m, double window_m) {
+                                std::optional<double> s_hint_m, double window_m,
+                                std::size_t segment_hint = Track::kNoSegmentHint) {
   PurePursuitResult out;
-  out.closest = s_hint_m ? track.closest_near(rear_axle_m, *s_hint_m, window_m)
+  out.closest = s_hint_m ? track.closest_near(rear_axle_m, *s_hint_m, window_m, segment_hint)
                          : track.closest(rear_axle_m);
-  out.target_m = track.lookahead_point(out.closest.s_m, lookahead_m);
+  out.target_m = track.lookahead_point(out.closest.s_m, lookahead_m, out.closest.segment);
   const Eigen::Vector2d d = out.target_m - rear_axle_m;
   const double x_v = c * d.x() + s * d.y();   // forward
   const double y_v = -s * d.x() + c * d.y();  // left
@@ -331,6 +333,7 @@ void PathFollowingPhase::start(const DriverObservation& obs, double previous_tor
   arm_.reset(previous_torque_Nm);
   have_s_ = false;
   s_m_ = 0.0;
+  segment_ = Track::kNoSegmentHint;
   desired_road_rad_ = 0.0;
   ref_angle_rad_ = obs.wheel_angle_rad;  // take over smoothly from where the wheel is
   lateral_error_m_ = 0.0;
@@ -344,9 +347,11 @@ double PathFollowingPhase::torque(const DriverObservation& obs, double dt_s) {
       std::max(p_.min_lookahead_m, p_.lookahead_time_s * std::abs(obs.speed_mps));
   const PurePursuitResult pp =
       PurePursuitCS(*track_, rear, c, s, lookahead, p_.wheelbase_m,
-                    have_s_ ? std::optional<double>(s_m_) : std::nullopt, p_.search_window_m);
+                    have_s_ ? std::optional<double>(s_m_) : std::nullopt, p_.search_window_m,
+                    segment_);
   have_s_ = true;
   s_m_ = pp.closest.s_m;
+  segment_ = pp.closest.segment;
   lateral_error_m_ = pp.closest.lateral_offset_m;
   desired_road_rad_ = std::clamp(pp.road_wheel_angle_rad, -p_.max_road_wheel_angle_rad,
                                  p_.max_road_wheel_angle_rad);

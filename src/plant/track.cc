@@ -216,9 +216,23 @@ std::size_t Track::segment_of(double s_wrapped_m) const {
   return idx == 0 ? 0 : std::min(idx - 1, nseg - 1);
 }
 
-Eigen::Vector2d Track::point_at(double s_m) const {
+std::size_t Track::segment_of(double s_wrapped_m, std::size_t hint) const {
+  // segment_of is the last segment in [0, nseg) whose start s_[i] <= s (s_ never decreases).
+  // From a start at or before it, stepping on while the next start is <= s finds the same one.
+  constexpr int kMaxWalk = 32;
+  const std::size_t nseg = num_segments();
+  if (hint < nseg && s_[hint] <= s_wrapped_m) {
+    for (int k = 0; k < kMaxWalk; ++k) {
+      if (hint + 1 >= nseg || !(s_[hint + 1] <= s_wrapped_m)) return hint;
+      ++hint;
+    }
+  }
+  return segment_of(s_wrapped_m);
+}
+
+Eigen::Vector2d Track::point_at(double s_m, std::size_t segment_hint) const {
   const double s = wrap_s(s_m);
-  const std::size_t i = segment_of(s);
+  const std::size_t i = segment_of(s, segment_hint);
   const double f = (s - s_[i]) / (s_[i + 1] - s_[i]);
   const Eigen::Vector2d& a = points_[i];
   const Eigen::Vector2d& b = points_[(i + 1) % points_.size()];
@@ -276,10 +290,10 @@ Track::ClosestPoint Track::closest(const Eigen::Vector2d& p_m) const {
 }
 
 Track::ClosestPoint Track::closest_near(const Eigen::Vector2d& p_m, double s_hint_m,
-                                        double window_m) const {
+                                        double window_m, std::size_t segment_hint) const {
   const std::size_t nseg = num_segments();
   const double s_hint = wrap_s(s_hint_m);
-  const std::size_t i0 = segment_of(s_hint);
+  const std::size_t i0 = segment_of(s_hint, segment_hint);
   ClosestPoint best;
   best.distance_m = std::numeric_limits<double>::infinity();
   project_on_segment(p_m, i0, best);

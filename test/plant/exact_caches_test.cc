@@ -1,5 +1,6 @@
 // The plant's caches that must not change a single bit (README "Performance"): LagGain against
-// FirstOrderLagStep, and the rig's cogging torque kept between steps.
+// FirstOrderLagStep, the rig's cogging torque kept between steps, and the track's segment
+// hints.
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include "steerfeel/plant/cogging.h"
 #include "steerfeel/plant/integrator.h"
 #include "steerfeel/plant/rig.h"
+#include "steerfeel/plant/track.h"
 
 namespace steerfeel::plant {
 namespace {
@@ -58,6 +60,36 @@ TEST(PlantExact, TheRigsCoggingTorqueIsBitwiseTheOneAtTheColumnAngle) {
   expect_at_wheel("Reset(-0)");
   rig.Reset(1.0, 0.0);
   expect_at_wheel("Reset(1)");
+}
+
+TEST(PlantExact, TrackSegmentHintsChangeNoResult) {
+  std::vector<Eigen::Vector2d> open_pts;
+  for (int i = 0; i < 40; ++i) open_pts.emplace_back(0.7 * i, std::sin(0.3 * i));
+  const Track tracks[] = {MakeLongTrack(), MakeShortTrack(), Track(open_pts, false)};
+  for (const Track& tr : tracks) {
+    const std::size_t n = tr.num_points();
+    const std::size_t hints[] = {Track::kNoSegmentHint, 0, 1, n / 2, n - 2, n - 1, n, n + 5};
+    for (int k = 0; k < 400; ++k) {
+      const double s = tr.length_m() * (1.3 * std::sin(0.37 * k) - 0.1);  // also < 0, > length
+      const Eigen::Vector2d p = tr.point_at(s) + Eigen::Vector2d(0.4 * std::cos(k), 0.0);
+      const Eigen::Vector2d a = tr.point_at(s);
+      const Track::ClosestPoint c = tr.closest_near(p, s, 5.0);
+      for (std::size_t h : hints) {
+        for (std::size_t hint : {h, std::min(c.segment + h % 7, n + 3), c.segment - h % 3}) {
+          const Eigen::Vector2d b = tr.point_at(s, hint);
+          ASSERT_EQ(Bits(a.x()), Bits(b.x()));
+          ASSERT_EQ(Bits(a.y()), Bits(b.y()));
+          const Track::ClosestPoint d = tr.closest_near(p, s, 5.0, hint);
+          ASSERT_EQ(Bits(c.s_m), Bits(d.s_m));
+          ASSERT_EQ(Bits(c.distance_m), Bits(d.distance_m));
+          ASSERT_EQ(Bits(c.lateral_offset_m), Bits(d.lateral_offset_m));
+          ASSERT_EQ(Bits(c.point_m.x()), Bits(d.point_m.x()));
+          ASSERT_EQ(Bits(c.point_m.y()), Bits(d.point_m.y()));
+          ASSERT_EQ(c.segment, d.segment);
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -312,6 +312,7 @@ class PathFollowingPhase final : public DriverPhase {
   HandArm arm_;
   bool have_s_ = false;
   double s_m_ = 0.0;
+  std::size_t segment_ = Track::kNoSegmentHint;  // of the last closest point: a search hint
   double desired_road_rad_ = 0.0;
   double ref_angle_rad_ = 0.0;
   LagGain ref_lag_gain_;

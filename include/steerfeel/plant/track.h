@@ -73,8 +73,12 @@ class Track {
   /// Maps any arc length onto the track: wrapped into [0, length) if closed, clamped to
   /// [0, length] if open.
   double wrap_s(double s_m) const;
-  /// Point at arc length s_m (wrapped / clamped as wrap_s).
-  Eigen::Vector2d point_at(double s_m) const;
+  /// A segment index to start the search for the segment holding an arc length from: any
+  /// value gives the same answer (a segment at or a little before the answer makes it cheap).
+  static constexpr std::size_t kNoSegmentHint = static_cast<std::size_t>(-1);
+
+  /// Point at arc length s_m (wrapped / clamped as wrap_s). segment_hint: see kNoSegmentHint.
+  Eigen::Vector2d point_at(double s_m, std::size_t segment_hint = kNoSegmentHint) const;
   /// Heading of the segment holding s_m, rad in (−π, π].
   double heading_at(double s_m) const;
   /// Signed curvature at s_m, 1/m (+ = turning left): the Menger curvature (circle through a
@@ -91,15 +95,22 @@ class Track {
   ClosestPoint closest(const Eigen::Vector2d& p_m) const;
   /// Closest point among the segments overlapping [s_hint − window, s_hint + window]
   /// (wrapping on a closed track). Cost grows with the window, not the track.
-  ClosestPoint closest_near(const Eigen::Vector2d& p_m, double s_hint_m, double window_m) const;
+  /// segment_hint (see kNoSegmentHint), e.g. the segment of the previous closest point,
+  /// only makes finding the segment of s_hint_m cheaper.
+  ClosestPoint closest_near(const Eigen::Vector2d& p_m, double s_hint_m, double window_m,
+                            std::size_t segment_hint = kNoSegmentHint) const;
   /// Point lookahead_m further along the centreline from arc length s_m.
-  Eigen::Vector2d lookahead_point(double s_m, double lookahead_m) const {
-    return point_at(s_m + lookahead_m);
+  Eigen::Vector2d lookahead_point(double s_m, double lookahead_m,
+                                  std::size_t segment_hint = kNoSegmentHint) const {
+    return point_at(s_m + lookahead_m, segment_hint);
   }
 
  private:
   std::size_t num_segments() const { return closed_ ? points_.size() : points_.size() - 1; }
   std::size_t segment_of(double s_wrapped_m) const;
+  // segment_of(s_wrapped_m), found by walking forward from `hint` when s lies at or a few
+  // segments past it (the binary search otherwise).
+  std::size_t segment_of(double s_wrapped_m, std::size_t hint) const;
   void project_on_segment(const Eigen::Vector2d& p_m, std::size_t seg, ClosestPoint& best) const;
 
   std::vector<Eigen::Vector2d> points_;
