@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "steerfeel/feel/base_torque.h"
 
 namespace steerfeel::feel {
@@ -18,10 +22,34 @@ double Sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 // tanh through expm1: same value to a few ulp, about a third of libm's tanh cost here, and
 // exactly odd (computed on |x|).
 double Tanh(double x) {
+  // tanh(+-0) = +-0: what the formula below gives (expm1(0) = +0, copysign(+0, x) = x), without
+  // the expm1. The zero-rate curve column asks for it at every step.
+  if (x == 0.0) return x;
   const double ax = std::abs(x);
   if (ax > 20.0) return std::copysign(1.0, x);
   const double e = std::expm1(2.0 * ax);
   return std::copysign(e / (e + 2.0), x);
+}
+
+// Bit i set iff c[i] != 0.0 (so NaN counts as non-zero, -0 as zero).
+std::uint32_t NonZeroBits(const std::array<double, kFeatureCount>& c) {
+  std::uint32_t bits = 0;
+#if defined(__SSE2__)
+  // Two contributions per compare: cmpneq_pd is the unordered "not equal" of C++'s !=.
+  static_assert(kFeatureCount % 2 == 0);
+  const __m128d zero = _mm_setzero_pd();
+#pragma GCC unroll 9
+  for (std::size_t i = 0; i < kFeatureCount; i += 2) {
+    const __m128d ne = _mm_cmpneq_pd(_mm_loadu_pd(&c[i]), zero);
+    bits |= static_cast<std::uint32_t>(_mm_movemask_pd(ne)) << i;
+  }
+#else
+#pragma GCC unroll 18
+  for (std::size_t i = 0; i < kFeatureCount; ++i) {
+    bits |= static_cast<std::uint32_t>(c[i] != 0.0) << i;
+  }
+#endif
+  return bits;
 }
 
 double SmoothStep(double s) {
@@ -69,6 +97,7 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
   }
 
   State& s = state_;
+  Cache& c = cache_;
   const double x = in.pinion_angle_rad;
   const double w = in.pinion_rate_rads;
   const double v = std::abs(in.vehicle_speed_mps);
@@ -108,17 +137,18 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
   //     understeer (4.6-4.7). -------------------------------------------------------------
   const bool base_on = on(Feature::kBaseTorque);
   // Everything that depends on the speed alone is recomputed only when the speed changes.
-  if (!(v == s.speed_cache_mps)) {
-    s.speed_cache_mps = v;
-    s.base_curve = MakeBaseCurve(p.base, v);
-    s.slip_start_rad = SlipStartPinionRad(p.understeer, v);
+  if (!(v == c.speed_cache_mps)) {
+    c.speed_cache_mps = v;
+    c.base_curve = MakeBaseCurve(p.base, v);
+    c.slip_start_rad = SlipStartPinionRad(p.understeer, v);
     const OnCentreDampingParams& dp = p.on_centre_damping;
     const double a6 = (dp.alpha_Nms_per_rad - dp.beta_Nms_per_rad) /
                       (dp.alpha_speed_kmh - dp.beta_speed_kmh);  // eq. 4.11a (any two speeds)
     const double b6 = dp.beta_Nms_per_rad - a6 * dp.beta_speed_kmh;  // eq. 4.11b
-    s.on_centre_a5 = a6 * v * detail::kMpsToKmh + b6;                      // eq. 4.12
+    c.on_centre_a5 = a6 * v * detail::kMpsToKmh + b6;                      // eq. 4.12
+    c.on_centre_b_finite = std::isfinite(c.on_centre_a5 + dp.c5_Nms_per_rad);
   }
-  const BaseCurve& b0 = s.base_curve;
+  const BaseCurve& b0 = c.base_curve;
   double y2_offset = 0.0;
   if (base_on && on(Feature::kReturnFrictionComp)) {
     // Away from the centre y2 is lowered, towards it raised, by T_fricComp (4.6).
@@ -130,7 +160,7 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
 
   const UndersteerParams& up = p.understeer;
   const bool understeer_on = base_on && on(Feature::kUndersteer);
-  const double x_ss = understeer_on ? s.slip_start_rad : std::numeric_limits<double>::infinity();
+  const double x_ss = understeer_on ? c.slip_start_rad : std::numeric_limits<double>::infinity();
   const double x_se = up.slip_end_factor * x_ss;
   out.x_slip_start_rad = x_ss;
   // Positions of understeer and end-stop stay fixed under a shift (4.5): they use pos itself.
@@ -242,9 +272,14 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
     const OnCentreDampingParams& dp = p.on_centre_damping;
     // Never below c5 (4.4.1); with a5 <= 0 (below beta's speed) that is all there is, and the
     // Gaussian need not be evaluated.
-    const double b = s.on_centre_a5 <= 0.0
-                         ? dp.c5_Nms_per_rad
-                         : s.on_centre_a5 * std::exp(-dp.b5_per_rad2 * xs * xs) + dp.c5_Nms_per_rad;
+    // At a rate of exactly +-0 (a wheel at rest, the zero-rate curve column) and a5 > 0,
+    // wm * b * w is +-0 with the sign of w for every finite b >= 0: here 0 <= wm <= 1 and
+    // 0 <= b <= a5 + c5 < inf (b5, c5 >= 0), so b = +0 gives bitwise the same term without the
+    // Gaussian.
+    const double b = c.on_centre_a5 <= 0.0 ? dp.c5_Nms_per_rad
+                     : (w == 0.0 && c.on_centre_b_finite)
+                         ? 0.0
+                         : c.on_centre_a5 * std::exp(-dp.b5_per_rad2 * xs * xs) + dp.c5_Nms_per_rad;
     contrib(Feature::kOnCentreDamping) = wm * b * w;
   }
   if (on(Feature::kEndStopDamping) && stop_depth > 0.0) {
@@ -284,13 +319,13 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
   const VelocityLimiterParams& lp = p.velocity_limiter;
   if (on(Feature::kVelocityLimiterPi)) {
     const double raw_accel = s.first_step ? 0.0 : (w - s.prev_rate_rads) / dt_s;
-    if (dt_s != s.accel_filter_dt_s) {  // the filter gain depends on dt only: cache it
-      s.accel_filter_dt_s = dt_s;
-      s.accel_filter_gain = lp.pi_accel_filter_s > 0.0
+    if (dt_s != c.accel_filter_dt_s) {  // the filter gain depends on dt only: cache it
+      c.accel_filter_dt_s = dt_s;
+      c.accel_filter_gain = lp.pi_accel_filter_s > 0.0
                                 ? 1.0 - std::exp(-dt_s / lp.pi_accel_filter_s)
                                 : 1.0;
     }
-    s.accel_filtered_rads2 += s.accel_filter_gain * (raw_accel - s.accel_filtered_rads2);
+    s.accel_filtered_rads2 += c.accel_filter_gain * (raw_accel - s.accel_filtered_rads2);
   }
   if (on(Feature::kVelocityLimiterPi)) {
     // PI on the wheel acceleration with set-point 0, active above pi_active_rads.
@@ -325,13 +360,9 @@ FeelOutput FeelModel::step(const FeelInput& in, double dt_s) noexcept {
 
   // --- Sum and final stage: saturate, slew-limit, never pass on a non-finite value. -------
   double request = 0.0;
-  std::uint32_t nonzero = 0;
-#pragma GCC unroll 18  // a fixed 18: unrolled, each shift is a constant
-  for (std::size_t i = 0; i < kFeatureCount; ++i) {
-    request += out.contribution_Nm[i];
-    nonzero |= static_cast<std::uint32_t>(out.contribution_Nm[i] != 0.0) << i;
-  }
-  out.active = FeatureSet::FromBits(nonzero);
+#pragma GCC unroll 18  // a fixed 18: unrolled (the sum stays in index order)
+  for (std::size_t i = 0; i < kFeatureCount; ++i) request += out.contribution_Nm[i];
+  out.active = FeatureSet::FromBits(NonZeroBits(out.contribution_Nm));
   if (on(Feature::kDisplacement) && shift != 0.0) out.active.Set(Feature::kDisplacement);
   if (on(Feature::kSpeedBlend) && wm > 0.0 && wm < 1.0) out.active.Set(Feature::kSpeedBlend);
   if (on(Feature::kStationaryCapture) && stationary) out.active.Set(Feature::kStationaryCapture);

@@ -176,7 +176,7 @@ double HandArm::step(double ref_angle_rad, double ref_rate_rads, double angle_ra
   const double sat = std::clamp(cmd, -p_.max_torque_Nm, p_.max_torque_Nm);
   saturated_ = sat != cmd;
   // The lag output is a convex combination of bounded values, so it stays within the limit.
-  torque_Nm_ = FirstOrderLagStep(torque_Nm_, sat, p_.lag_time_constant_s, dt_s);
+  torque_Nm_ = FirstOrderLagStep(torque_Nm_, sat, p_.lag_time_constant_s, dt_s, lag_gain_);
   return torque_Nm_;
 }
 
@@ -280,15 +280,19 @@ double AngleTrackingPhase::torque(const DriverObservation& obs, double dt_s) {
 // ---------------------------------------------------------------------------------------------
 // Path following
 
-PurePursuitResult PurePursuit(const Track& track, const Eigen::Vector2d& rear_axle_m,
-                              double heading_rad, double lookahead_m, double wheelbase_m,
-                              std::optional<double> s_hint_m, double window_m) {
+namespace {
+
+// PurePursuit with the heading given as its cosine and sine (the caller has them already) and
+// a segment hint for the closest-point search (it changes the cost, not the result).
+PurePursuitResult PurePursuitCS(const Track& track, const Eigen::Vector2d& rear_axle_m,
+                                double c, double s, double lookahead_m, double wheelbase_m,
+                                std::optional<double> s_hint_m, double window_m,
+                                std::size_t segment_hint = Track::kNoSegmentHint) {
   PurePursuitResult out;
-  out.closest = s_hint_m ? track.closest_near(rear_axle_m, *s_hint_m, window_m)
+  out.closest = s_hint_m ? track.closest_near(rear_axle_m, *s_hint_m, window_m, segment_hint)
                          : track.closest(rear_axle_m);
-  out.target_m = track.lookahead_point(out.closest.s_m, lookahead_m);
+  out.target_m = track.lookahead_point(out.closest.s_m, lookahead_m, out.closest.segment);
   const Eigen::Vector2d d = out.target_m - rear_axle_m;
-  const double c = std::cos(heading_rad), s = std::sin(heading_rad);
   const double x_v = c * d.x() + s * d.y();   // forward
   const double y_v = -s * d.x() + c * d.y();  // left
   const double dist = std::hypot(x_v, y_v);
@@ -296,6 +300,15 @@ PurePursuitResult PurePursuit(const Track& track, const Eigen::Vector2d& rear_ax
   // sin α = y_v / dist, so 2 L sin α / dist = 2 L y_v / dist².
   out.road_wheel_angle_rad = std::atan(2.0 * wheelbase_m * y_v / (dist * dist));
   return out;
+}
+
+}  // namespace
+
+PurePursuitResult PurePursuit(const Track& track, const Eigen::Vector2d& rear_axle_m,
+                              double heading_rad, double lookahead_m, double wheelbase_m,
+                              std::optional<double> s_hint_m, double window_m) {
+  return PurePursuitCS(track, rear_axle_m, std::cos(heading_rad), std::sin(heading_rad),
+                       lookahead_m, wheelbase_m, s_hint_m, window_m);
 }
 
 void PathFollowingParams::validate() const {
@@ -320,6 +333,7 @@ void PathFollowingPhase::start(const DriverObservation& obs, double previous_tor
   arm_.reset(previous_torque_Nm);
   have_s_ = false;
   s_m_ = 0.0;
+  segment_ = Track::kNoSegmentHint;
   desired_road_rad_ = 0.0;
   ref_angle_rad_ = obs.wheel_angle_rad;  // take over smoothly from where the wheel is
   lateral_error_m_ = 0.0;
@@ -332,10 +346,12 @@ double PathFollowingPhase::torque(const DriverObservation& obs, double dt_s) {
   const double lookahead =
       std::max(p_.min_lookahead_m, p_.lookahead_time_s * std::abs(obs.speed_mps));
   const PurePursuitResult pp =
-      PurePursuit(*track_, rear, obs.heading_rad, lookahead, p_.wheelbase_m,
-                  have_s_ ? std::optional<double>(s_m_) : std::nullopt, p_.search_window_m);
+      PurePursuitCS(*track_, rear, c, s, lookahead, p_.wheelbase_m,
+                    have_s_ ? std::optional<double>(s_m_) : std::nullopt, p_.search_window_m,
+                    segment_);
   have_s_ = true;
   s_m_ = pp.closest.s_m;
+  segment_ = pp.closest.segment;
   lateral_error_m_ = pp.closest.lateral_offset_m;
   desired_road_rad_ = std::clamp(pp.road_wheel_angle_rad, -p_.max_road_wheel_angle_rad,
                                  p_.max_road_wheel_angle_rad);
@@ -343,7 +359,8 @@ double PathFollowingPhase::torque(const DriverObservation& obs, double dt_s) {
   const double desired_wheel =
       desired_road_rad_ * obs.steering_gear_ratio * obs.steering_ratio;
   double ref_rate = 0.0;
-  ref_angle_rad_ = FirstOrderLagStep(ref_angle_rad_, desired_wheel, p_.reference_lag_s, dt_s);
+  ref_angle_rad_ = FirstOrderLagStep(ref_angle_rad_, desired_wheel, p_.reference_lag_s, dt_s,
+                                     ref_lag_gain_);
   if (p_.reference_lag_s > 0.0) ref_rate = (desired_wheel - ref_angle_rad_) / p_.reference_lag_s;
   return arm_.step(ref_angle_rad_, ref_rate, obs.wheel_angle_rad, obs.wheel_rate_rads, dt_s);
 }

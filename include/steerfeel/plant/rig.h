@@ -18,6 +18,7 @@
 // randomness is the estimator noise from the seed given to the constructor.
 
 #include <cstdint>
+#include <limits>
 
 #include "steerfeel/plant/cogging.h"
 #include "steerfeel/plant/column.h"
@@ -133,6 +134,8 @@ class Rig {
 
  private:
   void FillOutputs(double estimated_torque_Nm);
+  // Recomputes cogging_now_Nm_ from the column angle; called whenever that angle changes.
+  void UpdateCogging();
   RigParams p_;
   Gearbox gearbox_;
   Column column_;
@@ -142,6 +145,11 @@ class Rig {
   TorqueEstimator estimator_;
   RackActuator rack_;
   double last_pinion_reference_rad_ = 0.0;
+  // Cogging torque at the column's current angle. The column moves only in Step, Reset and
+  // SetWheelState, which all refresh it, so each step evaluates the cosines once instead of
+  // three times (start-of-step torque, estimator, output) with bitwise the same values.
+  double cogging_now_Nm_ = 0.0;
+  double cogging_motor_angle_rad_ = std::numeric_limits<double>::quiet_NaN();  // its angle
   RigOutput out_;
 };
 
