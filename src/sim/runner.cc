@@ -131,7 +131,7 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
     std::unique_ptr<CsvSink> csv;
     if (opt.write_files) {
       std::filesystem::create_directories(r.out_dir);
-      if (sc.source.IsDefined()) {
+      if (sc.source.IsMap()) {  // a scenario built in code has no YAML to resolve
         WriteFileAtomically(r.out_dir + "/scenario.resolved.yaml", ResolvedScenarioYaml(sc));
       }
       csv = std::make_unique<CsvSink>(r.out_dir + "/run.csv");
