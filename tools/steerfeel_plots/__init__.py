@@ -4,7 +4,11 @@
   CsvError naming the file, the line and the column.
 - curve_groups() / draw_curve(): the torque map of `steerfeel-curve` CSVs
   (columns speed_kmh, angle_rad, rate_rads, torque_Nm, <feature>_Nm ...).
-- stride_indices() / minmax_indices(): decimation for long runs.
+- stride_indices() / minmax_indices(): decimation of arrays already in memory.
+- ColumnReader / count_lines() / Envelope: bounded-memory reading of long runs:
+  only the named columns, in line batches, decimated on the fly to a min/max
+  envelope per bucket of rows (peaks and one-sample events are kept exactly).
+- save_figure(): PNG written under a temporary name and renamed into place.
 
 Units are SI as in docs (rad, rad/s, N·m); plots show the reference torque
 τ_ref (positive when it resists a positive angle) against pinion angle.
@@ -13,6 +17,7 @@ Units are SI as in docs (rad, rad/s, N·m); plots show the reference torque
 import io
 import math
 import os
+import tempfile
 import warnings
 
 import matplotlib
@@ -26,10 +31,17 @@ matplotlib.rcParams["agg.path.chunksize"] = 20000
 __all__ = [
     "CsvError", "Table", "read_csv", "CURVE_COLUMNS", "curve_groups", "curve_label",
     "draw_curve", "stride_indices", "minmax_indices", "save_figure", "plt",
+    "ColumnReader", "count_lines", "Envelope", "MAX_BUCKETS", "new_figure",
 ]
 
 CURVE_COLUMNS = ("speed_kmh", "angle_rad", "rate_rads", "torque_Nm")
 MAX_PLOT_POINTS = 20000
+# Buckets of rows per decimated trace: about two per pixel column of a 9 in wide plot at
+# 120 dpi, so the envelope looks the same as the full data.
+MAX_BUCKETS = 2000
+CHUNK_BYTES = 4 << 20  # text read per batch by ColumnReader
+_UMASK = os.umask(0o022)
+os.umask(_UMASK)
 
 
 class CsvError(ValueError):
@@ -86,6 +98,27 @@ def _locate_error(path, header_line, names, fallback):
     raise CsvError(path, None, f"cannot parse: {fallback}")
 
 
+def _read_header(f, path):
+    """(names, 1-based line) of the first non-blank, non-comment line of open file f."""
+    header, header_line = None, 0
+    for lineno, line in enumerate(f, 1):
+        body = line.split("#", 1)[0].strip()
+        if body:
+            header, header_line = _split(line), lineno
+            break
+    if header is None:
+        raise CsvError(path, None, "empty file: no header line")
+    seen = {}
+    for i, name in enumerate(header, 1):
+        if not name:
+            raise CsvError(path, header_line, "empty column name", column=str(i))
+        if name in seen:
+            raise CsvError(path, header_line, f"duplicate column name {name!r} "
+                           f"(also column {seen[name]})", column=str(i))
+        seen[name] = i
+    return header, header_line
+
+
 def read_csv(path, required=()):
     """Read a comma-separated numeric file with one header line.
 
@@ -100,24 +133,9 @@ def read_csv(path, required=()):
     except OSError as e:
         raise CsvError(path, None, f"cannot open: {e.strerror}") from None
     with f:
-        header, header_line = None, 0
-        for lineno, line in enumerate(f, 1):
-            body = line.split("#", 1)[0].strip()
-            if body:
-                header, header_line = _split(line), lineno
-                break
-        if header is None:
-            raise CsvError(path, None, "empty file: no header line")
-        seen = {}
-        for i, name in enumerate(header, 1):
-            if not name:
-                raise CsvError(path, header_line, "empty column name", column=str(i))
-            if name in seen:
-                raise CsvError(path, header_line, f"duplicate column name {name!r} "
-                               f"(also column {seen[name]})", column=str(i))
-            seen[name] = i
+        header, header_line = _read_header(f, path)
         for name in required:
-            if name not in seen:
+            if name not in header:
                 raise CsvError(path, header_line, f"missing column {name!r} "
                                f"(header: {','.join(header)})")
         rest = f.read()
@@ -205,11 +223,212 @@ def minmax_indices(y, max_points=MAX_PLOT_POINTS):
     return np.unique(np.clip(idx, 0, n - 1))
 
 
-def save_figure(fig, out):
+def new_figure(*, figsize, nrows=1, ncols=1, **subplots_kw):
+    """(figure, axes): a figure outside pyplot's bookkeeping with one layout engine
+    (constrained layout, done once while drawing); save it with save_figure()."""
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=figsize, layout="constrained")
+    return fig, fig.subplots(nrows, ncols, **subplots_kw)
+
+
+def save_figure(fig, out, dpi=120):
+    """Write fig as PNG to out atomically: a temporary file in the same folder, then
+    os.replace; on any error the temporary file is removed and out is left untouched."""
     out = os.fspath(out)
     parent = os.path.dirname(out)
     if parent:
         os.makedirs(parent, exist_ok=True)
-    fig.savefig(out, dpi=120)
-    plt.close(fig)
+    fd, tmp = tempfile.mkstemp(dir=parent or ".", prefix="." + os.path.basename(out) + ".",
+                               suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            fig.savefig(f, format="png", dpi=dpi)
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes it 0600; a plain open() would not
+        os.replace(tmp, out)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    finally:
+        plt.close(fig)
     return out
+
+
+# --- long runs: column reader and streaming envelope --------------------------------------
+
+def count_lines(path, block=1 << 20):
+    """Number of lines of a file (a last line without newline counts), read in blocks."""
+    n, last = 0, b"\n"
+    with open(path, "rb") as f:
+        while True:
+            b = f.read(block)
+            if not b:
+                break
+            n += b.count(b"\n")
+            last = b[-1:]
+    return n + (last != b"\n")
+
+
+class ColumnReader:
+    """Reads the named columns of a numeric CSV in batches of lines.
+
+    The header is parsed and checked as in read_csv (names looked up by name, so column
+    order and extra columns do not matter). chunks(names) yields dicts name -> float array
+    of at most about chunk_bytes of text each; every line is checked for the header's
+    field count and every value of the wanted columns must be a number ('nan'/'inf'
+    allowed); other columns are not parsed. Errors are CsvError naming file, line and
+    column.
+    """
+
+    def __init__(self, path, chunk_bytes=CHUNK_BYTES):
+        self.path, self.chunk_bytes = os.fspath(path), chunk_bytes
+        try:
+            f = open(self.path, encoding="utf-8", errors="replace")
+        except OSError as e:
+            raise CsvError(self.path, None, f"cannot open: {e.strerror}") from None
+        with f:
+            self.names, self.header_line = _read_header(f, self.path)
+        self._index = {n: i for i, n in enumerate(self.names)}
+
+    def __contains__(self, name):
+        return name in self._index
+
+    def missing(self, name):
+        return CsvError(self.path, self.header_line, f"missing column {name!r}")
+
+    def chunks(self, names):
+        names = list(dict.fromkeys(names))
+        for n in names:
+            if n not in self._index:
+                raise self.missing(n)
+        usecols = [self._index[n] for n in names]
+        commas = len(self.names) - 1
+        rows = 0
+        with open(self.path, encoding="utf-8", errors="replace") as f:
+            lineno = 0
+            for _ in range(self.header_line):
+                f.readline()
+                lineno += 1
+            while True:
+                lines = f.readlines(self.chunk_bytes)
+                if not lines:
+                    break
+                first = lineno + 1
+                lineno += len(lines)
+                text = "".join(lines)
+                if text.count(",") != commas * len(lines):
+                    # comments or blank lines, or a bad row: the slow exact check
+                    self._locate(lines, first, usecols, None, check_only=True)
+                try:
+                    with warnings.catch_warnings():
+                        warnings.simplefilter("ignore")  # "input contained no data"
+                        data = np.loadtxt(lines, delimiter=",", comments="#", ndmin=2,
+                                          usecols=usecols, dtype=float)
+                except ValueError as e:
+                    self._locate(lines, first, usecols, e)
+                del text, lines
+                if data.shape[0] == 0:
+                    continue
+                rows += data.shape[0]
+                yield {n: data[:, i] for i, n in enumerate(names)}
+        if rows == 0:
+            raise CsvError(self.path, self.header_line, "no data rows after the header")
+
+    def _locate(self, lines, first, usecols, error, check_only=False):
+        """Raise CsvError at the first bad line of a batch (error: the fast parser's)."""
+        for lineno, line in enumerate(lines, first):
+            if not line.split("#", 1)[0].strip():
+                continue
+            fields = _split(line)
+            if len(fields) != len(self.names):
+                raise CsvError(self.path, lineno, f"{len(fields)} fields, but the header "
+                               f"(line {self.header_line}) has {len(self.names)}")
+            for i in usecols:
+                try:
+                    float(fields[i])
+                except ValueError:
+                    shown = repr(fields[i]) if fields[i] else "empty field"
+                    raise CsvError(self.path, lineno, f"{shown} is not a number",
+                                   column=f"{i + 1} ({self.names[i]})") from None
+        if not check_only:
+            raise CsvError(self.path, first, f"cannot parse: {error}")
+
+
+class Envelope:
+    """Streaming min/max decimation of (x, y) traces that share rows (bounded memory).
+
+    Rows are grouped in buckets of k = ceil(n_rows / buckets) consecutive rows (n_rows:
+    an upper bound on the row count, e.g. count_lines()). Of each bucket a trace keeps,
+    in row order and without repeats, its first row and the rows holding the minimum and
+    the maximum of each of its key columns (default: y), ignoring NaN; the last row of
+    all is kept too. So the decimated trace has the exact extremes of every bucket, at
+    most (1 + 2 * len(keys)) * buckets + 1 points, and every point is a row of the data
+    (x and y from the same row). With n_rows <= buckets every row is kept.
+
+    feed() takes dicts column -> array of any length (chunks need not line up with
+    buckets); finish() returns {trace: (x, y)}.
+    """
+
+    def __init__(self, n_rows, buckets=MAX_BUCKETS):
+        self.k = max(1, math.ceil(max(1, n_rows) / max(1, buckets)))
+        self.traces = {}
+        self._carry = None
+        self._out = {}
+        self.rows = 0  # rows fed so far
+
+    def add_trace(self, name, x, y, keys=None):
+        self.traces[name] = (x, y, tuple(keys) if keys else (y,))
+        self._out[name] = ([], [])
+
+    def columns(self):
+        cols = []
+        for x, y, keys in self.traces.values():
+            cols += [x, y, *keys]
+        return list(dict.fromkeys(cols))
+
+    def feed(self, chunk):
+        cols = self.columns()
+        self.rows += len(chunk[cols[0]]) if cols else 0
+        if self._carry is not None:
+            chunk = {c: np.concatenate([self._carry[c], chunk[c]]) for c in cols}
+        n = len(chunk[cols[0]]) if cols else 0
+        # always carry 1..k rows, so that finish() has the last row in hand
+        m = (max(n - 1, 0) // self.k) * self.k
+        if m:
+            self._reduce({c: chunk[c][:m] for c in cols}, last=False)
+        self._carry = {c: np.array(chunk[c][m:], dtype=float) for c in cols}
+
+    def finish(self):
+        if self._carry is not None and len(next(iter(self._carry.values()), [])):
+            self._reduce(self._carry, last=True)
+            self._carry = None
+        return {name: (np.concatenate(xs) if xs else np.empty(0),
+                       np.concatenate(ys) if ys else np.empty(0))
+                for name, (xs, ys) in self._out.items()}
+
+    def _reduce(self, cols, last):
+        k = self.k
+        n = len(next(iter(cols.values())))
+        nb = math.ceil(n / k)
+        base = np.arange(nb) * k
+        for name, (x, y, keys) in self.traces.items():
+            offs = [np.zeros(nb, dtype=np.intp)]
+            for key in keys:
+                v = np.full(nb * k, np.nan)
+                v[:n] = cols[key]
+                v = v.reshape(nb, k)
+                nan = np.isnan(v)
+                offs.append(np.argmin(np.where(nan, np.inf, v), axis=1))
+                offs.append(np.argmax(np.where(nan, -np.inf, v), axis=1))
+            offs = np.sort(np.stack(offs, axis=1), axis=1)
+            idx = (offs + base[:, None]).ravel()
+            idx = idx[idx < n]
+            if last:
+                idx = np.append(idx, n - 1)
+            keep = np.ones(idx.size, dtype=bool)
+            keep[1:] = idx[1:] != idx[:-1]
+            idx = idx[keep]
+            self._out[name][0].append(np.asarray(cols[x], dtype=float)[idx])
+            self._out[name][1].append(np.asarray(cols[y], dtype=float)[idx])

@@ -3,8 +3,12 @@
 Run: .venv/bin/python -m unittest discover -s tools/tests -v
 """
 
+import glob
 import json
+import math
 import os
+import random
+import stat
 import struct
 import subprocess
 import sys
@@ -12,11 +16,13 @@ import tempfile
 import time
 import unittest
 
+import matplotlib.figure
 import numpy as np
 
 TOOLS = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, TOOLS)
 
+import plot_run  # noqa: E402
 import steerfeel_plots as sp  # noqa: E402
 
 FEATURES = ["base_torque", "friction", "zero_speed", "understeer", "end_stop", "obstacle",
@@ -58,7 +64,11 @@ def write_curve(path, speeds=(10, 30, 60), rates=(0.0,), n=181):
     np.savetxt(path, np.vstack(rows), delimiter=",", header=header, comments="", fmt="%.9g")
 
 
-def write_run(run_dir, n=2000, estimated=False, curve=True, scenario="ramp_steer_30"):
+def write_run(run_dir, n=2000, estimated=False, curve=True, scenario="ramp_steer_30",
+              drop=(), shuffle=None, extra=()):
+    """run.csv (+ curve.csv, summary.json) of a 0.2 Hz weave; drop: columns left out;
+    shuffle: a random.Random to shuffle the column order with; extra: further columns
+    (zeros)."""
     os.makedirs(run_dir, exist_ok=True)
     t = np.arange(n) * 1e-3
     wheel = 2.0 * np.sin(2 * np.pi * 0.2 * t)
@@ -73,6 +83,12 @@ def write_run(run_dir, n=2000, estimated=False, curve=True, scenario="ramp_steer
     if estimated:
         names.insert(9, "estimated_torque_Nm")
         cols["estimated_torque_Nm"] = cols["actuator_torque_Nm"] * 0.9
+    for c in extra:
+        names.append(c)
+        cols[c] = np.zeros(n)
+    names = [c for c in names if c not in drop]
+    if shuffle is not None:
+        shuffle.shuffle(names)
     np.savetxt(os.path.join(run_dir, "run.csv"), np.column_stack([cols[c] for c in names]),
                delimiter=",", header=",".join(names), comments="", fmt="%.9g")
     if curve:
@@ -80,6 +96,12 @@ def write_run(run_dir, n=2000, estimated=False, curve=True, scenario="ramp_steer
     if scenario:
         with open(os.path.join(run_dir, "summary.json"), "w") as f:
             json.dump({"scenario": scenario}, f)
+
+
+def png_size(path):
+    with open(path, "rb") as f:
+        head = f.read(24)
+    return struct.unpack(">II", head[16:24])
 
 
 def assert_png(test, path, min_bytes=5000, min_px=200):
@@ -165,6 +187,151 @@ class ReadCsvTest(TempDirTest):
         self.assertEqual(sp.curve_label(30.0, 0.5, True), "30 km/h, 0.5 rad/s")
 
 
+def brute_envelope(x, y, k):
+    """Reference decimation, by plain loops: per bucket of k rows the first row and the
+    first rows of the (NaN-ignoring) minimum and maximum of y, plus the last row."""
+    keep = set()
+    for b in range(0, len(y), k):
+        rows = range(b, min(b + k, len(y)))
+        keep.add(b)
+        finite = [i for i in rows if not math.isnan(y[i])]
+        if finite:
+            keep.add(min(finite, key=lambda i: (y[i], i)))
+            keep.add(max(finite, key=lambda i: (y[i], -i)))
+    keep.add(len(y) - 1)
+    return sorted(keep)
+
+
+class EnvelopeTest(TempDirTest):
+    def test_matches_brute_force_with_any_chunking(self):
+        rng = np.random.default_rng(7)
+        n = 10007
+        x = np.arange(n, dtype=float)  # x = row number, to see which rows were kept
+        y = rng.normal(size=n)
+        y[rng.integers(0, n, 300)] = np.nan
+        y[5000:5100] = np.nan  # a whole bucket of NaN
+        for buckets, sizes in ((100, [n]), (100, [1, 2, 3, 500, 7000, 2501]), (37, [999] * 11),
+                               (20000, [4000, 6007])):
+            with self.subTest(buckets=buckets, sizes=sizes):
+                env = sp.Envelope(n, buckets)
+                env.add_trace("t", "x", "y")
+                start = 0
+                for m in sizes:
+                    stop = min(n, start + m)
+                    env.feed({"x": x[start:stop], "y": y[start:stop]})
+                    start = stop
+                self.assertEqual(start, n)
+                ox, oy = env.finish()["t"]
+                k = math.ceil(n / buckets)
+                want = brute_envelope(y, y, k)
+                self.assertEqual(ox.astype(int).tolist(), want)
+                np.testing.assert_array_equal(oy, y[want])
+                self.assertLessEqual(len(ox), 3 * buckets + 1)
+
+    def test_few_rows_are_all_kept(self):
+        env = sp.Envelope(5, 2000)
+        env.add_trace("t", "x", "y")
+        env.feed({"x": np.array([0.0, 1, 2]), "y": np.array([3.0, 1, 2])})
+        env.feed({"x": np.array([3.0, 4]), "y": np.array([9.0, 0])})
+        ox, oy = env.finish()["t"]
+        np.testing.assert_array_equal(ox, [0, 1, 2, 3, 4])
+        np.testing.assert_array_equal(oy, [3, 1, 2, 9, 0])
+
+    def test_spike_in_long_run_csv_is_kept_exactly(self):
+        # a one-sample spike and a one-sample dip in a 250k-row run.csv whose columns are
+        # shuffled and that has an extra "health" column; read in 64 KiB batches
+        d = os.path.join(self.tmp, "long")
+        n, spike_row, dip_row = 250001, 123457, 200003
+        write_run(d, n=n, curve=False, shuffle=random.Random(3), extra=("health",))
+        csv = os.path.join(d, "run.csv")
+        with open(csv) as f:
+            lines = f.readlines()
+        names = lines[0].strip().split(",")
+        ref = names.index("ref_torque_Nm")
+        for row, value in ((spike_row, "7.25"), (dip_row, "-3.5")):
+            fields = lines[1 + row].rstrip("\n").split(",")
+            fields[ref] = value
+            lines[1 + row] = ",".join(fields) + "\n"
+        with open(csv, "w") as f:
+            f.writelines(lines)
+        buckets = 500
+        series, *_ = plot_run.load_run(csv, buckets=buckets, chunk_bytes=1 << 16)
+        t, y = series["time:ref_torque_Nm"]
+        self.assertEqual(float(y.max()), 7.25)
+        self.assertEqual(float(y.min()), -3.5)
+        self.assertAlmostEqual(float(t[np.argmax(y)]), spike_row * 1e-3, places=9)
+        self.assertAlmostEqual(float(t[np.argmin(y)]), dip_row * 1e-3, places=9)
+        # bounded: first + min + max per bucket (+ the last row); and not degenerate
+        self.assertLessEqual(len(t), 3 * buckets + 1)
+        self.assertGreaterEqual(len(t), buckets - 1)
+        self.assertTrue(np.all(np.diff(t) > 0))
+        self.assertEqual(float(t[0]), 0.0)
+        self.assertAlmostEqual(float(t[-1]), (n - 1) * 1e-3, places=9)
+        # every other point is a real row: the reference torque of the weave at that time
+        wheel = 2.0 * np.sin(2 * np.pi * 0.2 * t)
+        other = (y != 7.25) & (y != -3.5)
+        np.testing.assert_allclose(y[other], base_torque(wheel, 30)[other], rtol=1e-7,
+                                   atol=1e-7)
+        # the torque-vs-angle trace keeps the spike too (its keys: angle and torque)
+        a, ya = series["angle:ref_torque_Nm"]
+        self.assertEqual(float(ya.max()), 7.25)
+        self.assertLessEqual(len(a), 5 * buckets + 1)
+
+    def test_column_order_and_extra_columns_do_not_matter(self):
+        a, b = os.path.join(self.tmp, "a"), os.path.join(self.tmp, "b")
+        write_run(a, n=30000, curve=False)
+        write_run(b, n=30000, curve=False, shuffle=random.Random(11),
+                  extra=("health", "link_delay_s"))
+        with open(os.path.join(b, "run.csv")) as f:
+            self.assertNotEqual(f.readline().split(",")[0], "time_s")
+        sa, *_ = plot_run.load_run(os.path.join(a, "run.csv"), buckets=300)
+        sb, *_ = plot_run.load_run(os.path.join(b, "run.csv"), buckets=300)
+        self.assertEqual(sorted(sa), sorted(sb))
+        self.assertEqual(len(sa), 8)  # 6 time traces + 2 torque-vs-angle traces
+        for name in sa:
+            np.testing.assert_array_equal(sa[name][0], sb[name][0])
+            np.testing.assert_array_equal(sa[name][1], sb[name][1])
+
+    def test_count_lines(self):
+        self.assertEqual(sp.count_lines(self.write("a", "")), 0)
+        self.assertEqual(sp.count_lines(self.write("b", "x\ny")), 2)
+        self.assertEqual(sp.count_lines(self.write("c", "x\ny\n")), 2)
+        self.assertEqual(sp.count_lines(self.write("d", "x\n" * 5000), block=7), 5000)
+
+
+class _FailingFigure(matplotlib.figure.Figure):
+    """Writes part of a PNG, then fails, as a full disk or a bug in savefig would."""
+
+    def savefig(self, f, **kw):
+        f.write(b"\x89PNG partial")
+        raise OSError(28, "No space left on device")
+
+
+class SaveFigureTest(TempDirTest):
+    def test_failed_write_leaves_old_file_and_no_temporary(self):
+        out = self.write("plot.png", "old content")
+        with self.assertRaises(OSError):
+            sp.save_figure(_FailingFigure(), out)
+        with open(out) as f:
+            self.assertEqual(f.read(), "old content")
+        self.assertEqual(os.listdir(self.tmp), ["plot.png"])
+
+    def test_written_png_is_complete_and_readable_by_others(self):
+        fig, ax = sp.new_figure(figsize=(4, 3))
+        ax.plot([0, 1], [0, 1])
+        out = os.path.join(self.tmp, "sub", "line.png")
+        old = os.umask(0o022)
+        try:
+            sp.save_figure(fig, out)
+        finally:
+            os.umask(old)
+        self.assertEqual(png_size(out), (480, 360))
+        with open(out, "rb") as f:
+            self.assertTrue(f.read().endswith(b"IEND\xaeB`\x82"))
+        self.assertTrue(os.stat(out).st_mode & stat.S_IROTH)
+        self.assertEqual(os.listdir(os.path.dirname(out)), ["line.png"])
+
+
 class PlotCurveTest(TempDirTest):
     def test_writes_png(self):
         csv = os.path.join(self.tmp, "curve.csv")
@@ -232,14 +399,100 @@ class PlotRunTest(TempDirTest):
         assert_png(self, os.path.join(d, "time_series.png"))
         self.assertLess(elapsed, 60.0)
 
-    def test_malformed_run_csv(self):
+    def test_missing_columns_leave_traces_out_with_a_note(self):
+        # only time_s and wheel_angle_rad: the time series shows the wheel angle; every
+        # other trace, and the whole torque plot, is left out with a note naming the column
         d = os.path.join(self.tmp, "bad")
         os.makedirs(d)
-        p = self.write("bad/run.csv", "time_s,wheel_angle_rad\n0,0\n")
+        p = self.write("bad/run.csv", "time_s,wheel_angle_rad\n0,0\n0.001,0.5\n")
+        r = run_tool("plot_run.py", d)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for col in ("pinion_angle_rad", "wheel_rate_rads", "ref_torque_Nm", "driver_torque_Nm",
+                    "estimated_torque_Nm"):
+            self.assertIn(f"{p}:1: missing column '{col}'", r.stderr)
+        self.assertIn("no torque vs angle plot", r.stderr)
+        assert_png(self, os.path.join(d, "time_series.png"), min_bytes=2000)
+        self.assertFalse(os.path.exists(os.path.join(d, "torque_vs_angle.png")))
+
+    def test_nothing_to_plot_is_an_error(self):
+        d = os.path.join(self.tmp, "bad")
+        os.makedirs(d)
+        p = self.write("bad/run.csv", "a,b\n0,0\n")
         r = run_tool("plot_run.py", d)
         self.assertNotEqual(r.returncode, 0)
         self.assertIn(p + ":1", r.stderr)
-        self.assertIn("missing column", r.stderr)
+        self.assertIn("nothing to plot", r.stderr)
+        self.assertIn("missing column 'time_s'", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+        self.assertEqual(glob.glob(os.path.join(d, "*.png")), [])
+
+    def test_missing_columns_in_process(self):
+        d = os.path.join(self.tmp, "run")
+        write_run(d, drop=("wheel_rate_rads", "actuator_torque_Nm"))
+        res = plot_run.plot_run(d)
+        self.assertEqual([os.path.basename(o) for o in res.outputs],
+                         ["torque_vs_angle.png", "time_series.png"])
+        text = "\n".join(res.notes)
+        self.assertIn("missing column 'wheel_rate_rads'", text)
+        self.assertIn("missing column 'estimated_torque_Nm'", text)
+        self.assertNotIn("driver_torque_Nm", text)
+        for o in res.outputs:
+            assert_png(self, o)
+
+    def test_image_sizes_are_fixed(self):
+        # figsize x dpi 120 exactly: a bbox_inches="tight" crop would change them
+        d = os.path.join(self.tmp, "run")
+        write_run(d)
+        plot_run.plot_run(d)
+        self.assertEqual(png_size(os.path.join(d, "time_series.png")), (1080, 960))
+        self.assertEqual(png_size(os.path.join(d, "torque_vs_angle.png")), (960, 600))
+
+    def test_bad_value_or_row_deep_in_the_file(self):
+        # errors past the first batch of lines still name the file's own line number
+        d = os.path.join(self.tmp, "run")
+        write_run(d, n=3000, curve=False)
+        csv = os.path.join(d, "run.csv")
+        with open(csv) as f:
+            lines = f.readlines()
+        names = lines[0].strip().split(",")
+        good = list(lines)
+        fields = good[2500].rstrip("\n").split(",")
+        fields[names.index("ref_torque_Nm")] = "oops"
+        good[2500] = ",".join(fields) + "\n"
+        with open(csv, "w") as f:
+            f.writelines(good)
+        with self.assertRaises(sp.CsvError) as cm:
+            plot_run.load_run(csv, chunk_bytes=4096)
+        self.assertEqual(cm.exception.line, 2501)
+        col = names.index("ref_torque_Nm") + 1
+        self.assertIn(f"column {col} (ref_torque_Nm)", str(cm.exception))
+        self.assertIn("'oops' is not a number", str(cm.exception))
+        short = list(lines)
+        short[1700] = ",".join(short[1700].split(",")[:-1]) + "\n"
+        with open(csv, "w") as f:
+            f.writelines(short)
+        with self.assertRaises(sp.CsvError) as cm:
+            plot_run.load_run(csv, chunk_bytes=4096)
+        self.assertEqual(cm.exception.line, 1701)
+        self.assertIn(f"{len(names) - 1} fields, but the header (line 1) has {len(names)}",
+                      str(cm.exception))
+        # a non-number in a column no plot needs is not parsed, so it does no harm
+        other = list(lines)
+        fields = other[10].rstrip("\n").split(",")
+        fields[names.index("rack_load_Nm")] = "n/a"
+        other[10] = ",".join(fields) + "\n"
+        with open(csv, "w") as f:
+            f.writelines(other)
+        series, *_ = plot_run.load_run(csv, chunk_bytes=4096)
+        self.assertIn("time:ref_torque_Nm", series)
+
+    def test_header_only_is_an_error(self):
+        d = os.path.join(self.tmp, "run")
+        os.makedirs(d)
+        self.write("run/run.csv", ",".join(RUN_COLUMNS) + "\n")
+        r = run_tool("plot_run.py", d)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("no data rows", r.stderr)
 
     def test_missing_run_csv(self):
         r = run_tool("plot_run.py", os.path.join(self.tmp, "nowhere"))
