@@ -4,42 +4,34 @@
 Every folder under OUT_DIR (OUT_DIR itself included) holding a summary.json is
 one run. summary.json fields (written by steerfeel-sim): scenario, description
 (optional), duration_s, steps, wall_time_s, real_time_factor, passed (bool),
-expectations [{name, metric, op, limit, value, passed}], metrics {name: value},
-notes (optional). Missing fields show as "—"; without "passed" the verdict is
-derived from the expectations. The page is static HTML with inline CSS: a
-summary table, then per run its expectations, metrics, notes and every *.png of
-its folder (relative links). With --plots, runs that have a run.csv but no PNG
-are plotted first (plot_run.py). Exit code 1 if no run was found.
+expectations [{name, metric, op, limit, value, passed, why}], metrics {name:
+value}, notes (optional), and, when present, health {bit name: count, faults:
+[...]}, provenance {command_line, version, commit, date, host} and link
+{delay_s}, shown as key/value tables. Missing fields show as "—"; without
+"passed" the verdict is derived from the expectations. The page is rendered
+from templates/index.html.j2 (Jinja2, autoescaped): a summary table, then per
+run its expectations, metrics, the tables above, notes and every *.png of its
+folder (relative links). With --plots, runs that have a run.csv but no PNG are
+plotted first (plot_run.py), in a pool of --jobs processes (default: one per
+CPU). Files are written under a temporary name and renamed into place. Exit
+code 1 if no run was found or a file could not be written.
 """
 
 import argparse
-import html
 import json
 import math
+import multiprocessing
 import os
 import sys
+import tempfile
 import urllib.parse
+from concurrent.futures import ProcessPoolExecutor
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-CSS = """
-body { font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 75em; color: #222; }
-h1 { margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccc; margin-top: 2em; }
-table { border-collapse: collapse; margin: 0.6em 0; }
-th, td { border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: left; }
-th { background: #eee; } td.num { text-align: right; font-variant-numeric: tabular-nums; }
-.PASS { background: #c8efc8; color: #0a5a0a; font-weight: bold; }
-.FAIL { background: #f6c6c6; color: #8a0b0b; font-weight: bold; }
-.NONE { background: #eee; color: #555; }
-.notes { background: #fff8dc; border-left: 4px solid #e0c060; padding: 0.5em 1em;
-         white-space: pre-wrap; }
-.error { background: #fde; border-left: 4px solid #c33; padding: 0.5em 1em; white-space: pre-wrap; }
-.counts { font-size: 1.1em; } img { max-width: 100%; border: 1px solid #ddd; margin: 0.3em 0; }
-"""
-
-
-def esc(x):
-    return html.escape(str(x), quote=True)
+TEMPLATES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "templates")
+# optional summary.json objects shown as key/value tables: (field, heading)
+SECTIONS = (("health", "Health"), ("provenance", "Provenance"), ("link", "Link"))
 
 
 def fmt(v):
@@ -50,17 +42,12 @@ def fmt(v):
     if isinstance(v, float):
         return repr(v) if not math.isfinite(v) else f"{v:.6g}"
     if isinstance(v, (list, dict)):
-        return json.dumps(v)
+        return json.dumps(v, ensure_ascii=False)
     return str(v)
 
 
 def verdict_of(flag):
     return {True: "PASS", False: "FAIL"}.get(flag, "NONE")
-
-
-def verdict_cell(flag):
-    v = verdict_of(flag)
-    return f'<td class="{v}">{"—" if v == "NONE" else v}</td>'
 
 
 def find_runs(out_dir):
@@ -102,93 +89,124 @@ def pngs_of(run_dir):
 
 
 def href(out_dir, path):
-    rel = os.path.relpath(path, out_dir).replace(os.sep, "/")
-    return esc(urllib.parse.quote(rel))
+    """Relative, percent-encoded link (the template escapes it for HTML)."""
+    return urllib.parse.quote(os.path.relpath(path, out_dir).replace(os.sep, "/"))
+
+
+def sections_of(summary):
+    """[(heading, [(key, value)])] of the optional objects SECTIONS present in summary."""
+    out = []
+    for field, heading in SECTIONS:
+        if field not in summary or summary[field] is None:
+            continue
+        v = summary[field]
+        out.append((heading, list(v.items()) if isinstance(v, dict) else [("value", v)]))
+    return out
+
+
+def page_view(out_dir, run):
+    """What the template shows of one run (everything it needs, so the template has no
+    file-system logic)."""
+    d = run["dir"]
+    s = run["summary"]
+    metrics = s.get("metrics")
+    return dict(run, n_ok=sum(e.get("passed") is True for e in run["expectations"]),
+                links=[(n, href(out_dir, os.path.join(d, n)))
+                       for n in ("summary.json", "run.csv", "curve.csv")
+                       if os.path.exists(os.path.join(d, n))],
+                metrics=metrics if isinstance(metrics, dict) else {},
+                sections=sections_of(s),
+                images=[(n, href(out_dir, os.path.join(d, n))) for n in pngs_of(d)],
+                plot_error=run.get("plot_error"), plot_notes=run.get("plot_notes", []))
 
 
 def render(out_dir, runs, title):
+    import jinja2
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES), autoescape=True,
+                             undefined=jinja2.StrictUndefined, trim_blocks=True,
+                             lstrip_blocks=True, keep_trailing_newline=True)
+    env.filters["fmt"] = fmt
+    env.filters["verdict"] = verdict_of
     n_pass = sum(r["passed"] is True for r in runs)
     n_fail = sum(r["passed"] is False for r in runs)
     n_none = len(runs) - n_pass - n_fail
     counts = f"{len(runs)} runs: {n_pass} passed, {n_fail} failed"
     if n_none:
         counts += f", {n_none} without verdict"
-    h = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
-         f"<title>{esc(title)}</title><style>{CSS}</style></head><body>",
-         f"<h1>{esc(title)}</h1>",
-         f'<p class="counts">{esc(counts)}</p>',
-         "<table><tr><th>scenario</th><th>verdict</th><th>expectations</th>"
-         "<th>duration [s]</th><th>steps</th><th>wall time [s]</th>"
-         "<th>real-time factor</th><th>folder</th></tr>"]
-    for i, r in enumerate(runs):
-        s, exps = r["summary"], r["expectations"]
-        ok = sum(e.get("passed") is True for e in exps)
-        h.append(f'<tr><td><a href="#run-{i}">{esc(r["name"])}</a></td>{verdict_cell(r["passed"])}'
-                 f'<td class="num">{ok}/{len(exps)}</td>'
-                 f'<td class="num">{esc(fmt(s.get("duration_s")))}</td>'
-                 f'<td class="num">{esc(fmt(s.get("steps")))}</td>'
-                 f'<td class="num">{esc(fmt(s.get("wall_time_s")))}</td>'
-                 f'<td class="num">{esc(fmt(s.get("real_time_factor")))}</td>'
-                 f'<td>{esc(r["rel"])}</td></tr>')
-    h.append("</table>")
-    for i, r in enumerate(runs):
-        s = r["summary"]
-        v = verdict_of(r["passed"])
-        h.append(f'<h2 id="run-{i}">{esc(r["name"])} <span class="{v}">'
-                 f'{"no verdict" if v == "NONE" else v}</span></h2>')
-        if r["error"]:
-            h.append(f'<p class="error">{esc(r["error"])}</p>')
-        if s.get("description"):
-            h.append(f"<p>{esc(s['description'])}</p>")
-        links = [f'<a href="{href(out_dir, os.path.join(r["dir"], n))}">{esc(n)}</a>'
-                 for n in ("summary.json", "run.csv", "curve.csv")
-                 if os.path.exists(os.path.join(r["dir"], n))]
-        h.append(f"<p>folder {esc(r['rel'])}: {' · '.join(links)}</p>")
-        if r["expectations"]:
-            h.append("<h3>Expectations</h3><table><tr><th>name</th><th>metric</th><th>op</th>"
-                     "<th>limit</th><th>value</th><th>verdict</th></tr>")
-            for e in r["expectations"]:
-                h.append(f'<tr><td>{esc(fmt(e.get("name")))}</td><td>{esc(fmt(e.get("metric")))}</td>'
-                         f'<td>{esc(fmt(e.get("op")))}</td>'
-                         f'<td class="num">{esc(fmt(e.get("limit")))}</td>'
-                         f'<td class="num">{esc(fmt(e.get("value")))}</td>'
-                         f'{verdict_cell(e.get("passed"))}</tr>')
-            h.append("</table>")
-        metrics = s.get("metrics")
-        if isinstance(metrics, dict) and metrics:
-            h.append("<h3>Metrics</h3><table><tr><th>metric</th><th>value</th></tr>")
-            for k, val in metrics.items():
-                h.append(f'<tr><td>{esc(k)}</td><td class="num">{esc(fmt(val))}</td></tr>')
-            h.append("</table>")
-        if s.get("notes"):
-            h.append(f'<h3>Notes</h3><div class="notes">{esc(s["notes"])}</div>')
-        if r.get("plot_error"):
-            h.append(f'<p class="error">plots: {esc(r["plot_error"])}</p>')
-        for n in pngs_of(r["dir"]):
-            link = href(out_dir, os.path.join(r["dir"], n))
-            h.append(f'<figure><a href="{link}"><img src="{link}" alt="{esc(n)}"></a>'
-                     f"<figcaption>{esc(n)}</figcaption></figure>")
-    h.append("</body></html>\n")
-    return "\n".join(h)
+    return env.get_template("index.html.j2").render(
+        title=title, counts=counts, runs=[page_view(out_dir, r) for r in runs])
 
 
-def build_report(out_dir, plots=False, title=None):
+def write_atomic(path, text):
+    """Write text to path under a temporary name in the same folder, then rename."""
+    parent = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(dir=parent, prefix="." + os.path.basename(path) + ".",
+                               suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        umask = os.umask(0o022)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def _plot_one(run_dir):
+    """Pool task: (outputs, notes, error) of plot_run(run_dir); only CsvError/OSError are
+    caught (reported per run), anything else is a bug and propagates."""
+    import plot_run
+    from steerfeel_plots import CsvError
+    try:
+        res = plot_run.plot_run(run_dir)
+        return res.outputs, res.notes, None
+    except (CsvError, OSError) as e:
+        return [], [], str(e)
+
+
+def plot_runs(runs, jobs):
+    """Plot the runs that have a run.csv but no PNG, in up to `jobs` processes (largest
+    run.csv first, so the long ones do not come last)."""
+    todo = [r for r in runs
+            if not pngs_of(r["dir"]) and os.path.exists(os.path.join(r["dir"], "run.csv"))]
+    todo.sort(key=lambda r: -os.path.getsize(os.path.join(r["dir"], "run.csv")))
+    if not todo:
+        return
+    if jobs == 1 or len(todo) == 1:
+        results = map(_plot_one, [r["dir"] for r in todo])
+        pool = None
+    else:
+        import plot_run  # noqa: F401  (imported once here, inherited by forked workers)
+        ctx = (multiprocessing.get_context("fork")
+               if "fork" in multiprocessing.get_all_start_methods() else None)
+        pool = ProcessPoolExecutor(max_workers=min(jobs, len(todo)), mp_context=ctx)
+        results = pool.map(_plot_one, [r["dir"] for r in todo])
+    try:
+        for r, (_, notes, error) in zip(todo, results):
+            r["plot_notes"] = notes
+            for note in notes:
+                print(f"report: warning: {r['name']}: {note}", file=sys.stderr)
+            if error:
+                r["plot_error"] = error
+                print(f"report: warning: {error}", file=sys.stderr)
+    finally:
+        if pool is not None:
+            pool.shutdown()
+
+
+def build_report(out_dir, plots=False, title=None, jobs=None):
     """Write out_dir/index.html; return (path, runs)."""
     runs = [load_run(out_dir, d) for d in find_runs(out_dir)]
     if plots:
-        import plot_run
-        from steerfeel_plots import CsvError
-        for r in runs:
-            if not pngs_of(r["dir"]) and os.path.exists(os.path.join(r["dir"], "run.csv")):
-                try:
-                    plot_run.plot_run(r["dir"])
-                except (CsvError, OSError) as e:
-                    r["plot_error"] = str(e)
-                    print(f"report: warning: {e}", file=sys.stderr)
+        plot_runs(runs, jobs or os.cpu_count() or 1)
     title = title or f"steerfeel suite report — {os.path.basename(os.path.abspath(out_dir))}"
     path = os.path.join(out_dir, "index.html")
-    with open(path, "w", encoding="utf-8") as f:
-        f.write(render(out_dir, runs, title))
+    write_atomic(path, render(out_dir, runs, title))
     return path, runs
 
 
@@ -199,11 +217,19 @@ def main(argv=None):
     p.add_argument("--plots", action="store_true",
                    help="run plot_run for runs with a run.csv but no PNG")
     p.add_argument("--title", help="page title")
+    p.add_argument("--jobs", type=int, metavar="N",
+                   help="plotting processes (default: os.cpu_count())")
     args = p.parse_args(argv)
+    if args.jobs is not None and args.jobs < 1:
+        p.error(f"--jobs must be at least 1, got {args.jobs}")
     if not os.path.isdir(args.out_dir):
         print(f"report: error: {args.out_dir}: not a folder", file=sys.stderr)
         return 1
-    path, runs = build_report(args.out_dir, args.plots, args.title)
+    try:
+        path, runs = build_report(args.out_dir, args.plots, args.title, args.jobs)
+    except OSError as e:
+        print(f"report: error: {e}", file=sys.stderr)
+        return 1
     for r in runs:
         if r["error"]:
             print(f"report: warning: {r['error']}", file=sys.stderr)

@@ -570,6 +570,119 @@ class ReportTest(TempDirTest):
         with open(os.path.join(self.tmp, "index.html"), encoding="utf-8") as f:
             self.assertIn("1 runs: 0 passed, 1 failed", f.read())
 
+    def read_page(self):
+        with open(os.path.join(self.tmp, "index.html"), encoding="utf-8") as f:
+            return f.read()
+
+    def test_why_health_provenance_and_link(self):
+        s = summary("hil_60", False, [("peak", "max_ref_torque_Nm", "<=", 8.0, 9.5, False)],
+                    health={"encoder_stale": 3, "torque_clipped": 0,
+                            "faults": ["encoder_stale at 1.25 s"]},
+                    provenance={"command_line": "steerfeel-sim <x> -o out", "version": "0.3.0",
+                                "commit": "abc1234", "date": "2026-12-15T20:00:00Z",
+                                "host": "rig-2"},
+                    link={"delay_s": 0.004})
+        s["expectations"][0]["why"] = "6.2: peak torque <= 8 N m & no clipping"
+        d = os.path.join(self.tmp, "hil")
+        os.makedirs(d)
+        self.write("hil/summary.json", json.dumps(s))
+        r = run_tool("report.py", self.tmp)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        page = self.read_page()
+        self.assertIn("<th>why</th>", page)
+        self.assertIn('<td class="why">6.2: peak torque &lt;= 8 N m &amp; no clipping</td>', page)
+        self.assertIn("<h3>Health</h3>", page)
+        self.assertIn("<tr><td>encoder_stale</td><td>3</td></tr>", page)
+        self.assertIn("<tr><td>torque_clipped</td><td>0</td></tr>", page)
+        self.assertIn("encoder_stale at 1.25 s", page)
+        self.assertIn("<h3>Provenance</h3>", page)
+        self.assertIn("<tr><td>command_line</td><td>steerfeel-sim &lt;x&gt; -o out</td></tr>", page)
+        for v in ("0.3.0", "abc1234", "2026-12-15T20:00:00Z", "rig-2"):
+            self.assertIn(f"<td>{v}</td>", page)
+        self.assertIn("<h3>Link</h3>", page)
+        self.assertIn("<tr><td>delay_s</td><td>0.004</td></tr>", page)
+        self.assertNotIn("<x>", page)
+
+    def test_absent_new_fields_and_missing_values(self):
+        d = os.path.join(self.tmp, "old")
+        os.makedirs(d)
+        s = summary("old_style", True, [("peak", "m", "<=", 8.0, None, True)])
+        del s["duration_s"], s["wall_time_s"]
+        self.write("old/summary.json", json.dumps(s))
+        r = run_tool("report.py", self.tmp)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        page = self.read_page()
+        for heading in ("Health", "Provenance", "Link"):
+            self.assertNotIn(f"<h3>{heading}</h3>", page)
+        # duration, wall time, the expectation's value and its why: each "—"
+        self.assertIn('<td class="num">—</td><td class="num">20000</td>'
+                      '<td class="num">—</td>', page)
+        self.assertIn('<td class="num">8</td><td class="num">—</td>', page)
+        self.assertIn('<td class="why">—</td>', page)
+
+    def test_parallel_plots_are_the_same_as_serial_ones(self):
+        self.make_suite()
+        r = run_tool("report.py", self.tmp, "--plots", "--jobs", "1")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        serial = {}
+        for p in sorted(glob.glob(os.path.join(self.tmp, "*", "*.png"))):
+            with open(p, "rb") as f:
+                serial[p] = f.read()
+            os.unlink(p)
+        self.assertEqual(len(serial), 6)
+        r = run_tool("report.py", self.tmp, "--plots", "--jobs", "3")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for p, data in serial.items():
+            with open(p, "rb") as f:
+                self.assertEqual(f.read(), data, p)
+        leftovers = [n for n in os.listdir(self.tmp) if n.endswith(".tmp")]
+        leftovers += [n for n in glob.glob(os.path.join(self.tmp, "*", "*")) if n.endswith(".tmp")]
+        self.assertEqual(leftovers, [])
+
+    def test_jobs_must_be_positive(self):
+        self.make_suite()
+        r = run_tool("report.py", self.tmp, "--plots", "--jobs", "0")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("--jobs must be at least 1", r.stderr)
+
+    def test_plot_notes_and_plot_errors_are_shown(self):
+        self.make_suite()
+        write_run(os.path.join(self.tmp, "weave_60"), curve=False, scenario=None,
+                  drop=("wheel_rate_rads",))
+        with open(os.path.join(self.tmp, "rtc_3_6", "run.csv"), "a") as f:
+            f.write("1,2,oops\n")
+        r = run_tool("report.py", self.tmp, "--plots", "--jobs", "2")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("missing column 'wheel_rate_rads'", r.stderr)
+        page = self.read_page()
+        self.assertIn("missing column &#39;wheel_rate_rads&#39;: its traces are left out", page)
+        self.assertIn('<p class="error">plots: ', page)
+        self.assertIn("rtc_3_6/run.csv:2002: 3 fields", page)
+        assert_png(self, os.path.join(self.tmp, "weave_60", "time_series.png"))
+        assert_png(self, os.path.join(self.tmp, "ramp_steer_30", "time_series.png"))
+        self.assertEqual(glob.glob(os.path.join(self.tmp, "rtc_3_6", "*.png")), [])
+
+    def test_index_that_cannot_be_written_is_an_error(self):
+        self.make_suite()
+        os.makedirs(os.path.join(self.tmp, "index.html"))  # a folder: the rename must fail
+        r = run_tool("report.py", self.tmp)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("report: error", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+        self.assertEqual([n for n in os.listdir(self.tmp) if n.endswith(".tmp")], [])
+
+    def test_failed_index_write_keeps_the_old_page(self):
+        import report
+        page = self.write("index.html", "old page")
+        with self.assertRaises(UnicodeEncodeError):  # fails half-way through the write
+            report.write_atomic(page, "new page " * 1000 + "\udc80")
+        with open(page) as f:
+            self.assertEqual(f.read(), "old page")
+        self.assertEqual(os.listdir(self.tmp), ["index.html"])
+        report.write_atomic(page, "new page")
+        with open(page) as f:
+            self.assertEqual(f.read(), "new page")
+
     def test_no_runs_is_an_error(self):
         r = run_tool("report.py", self.tmp)
         self.assertNotEqual(r.returncode, 0)
