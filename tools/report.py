@@ -23,11 +23,11 @@ import math
 import multiprocessing
 import os
 import sys
-import tempfile
 import urllib.parse
 from concurrent.futures import ProcessPoolExecutor
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from atomicfile import write_atomic  # noqa: E402
 
 TEMPLATES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "templates")
 # optional summary.json objects shown as key/value tables: (field, heading)
@@ -137,26 +137,6 @@ def render(out_dir, runs, title):
         title=title, counts=counts, runs=[page_view(out_dir, r) for r in runs])
 
 
-def write_atomic(path, text):
-    """Write text to path under a temporary name in the same folder, then rename."""
-    parent = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=parent, prefix="." + os.path.basename(path) + ".",
-                               suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        umask = os.umask(0o022)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-
-
 def _plot_one(run_dir):
     """Pool task: (outputs, notes, error) of plot_run(run_dir); only CsvError/OSError are
     caught (reported per run), anything else is a bug and propagates."""
@@ -206,7 +186,8 @@ def build_report(out_dir, plots=False, title=None, jobs=None):
         plot_runs(runs, jobs or os.cpu_count() or 1)
     title = title or f"steerfeel suite report — {os.path.basename(os.path.abspath(out_dir))}"
     path = os.path.join(out_dir, "index.html")
-    write_atomic(path, render(out_dir, runs, title))
+    page = render(out_dir, runs, title)
+    write_atomic(path, lambda f: f.write(page))
     return path, runs
 
 

@@ -17,7 +17,6 @@ Units are SI as in docs (rad, rad/s, N·m); plots show the reference torque
 import io
 import math
 import os
-import tempfile
 import warnings
 
 import matplotlib
@@ -25,6 +24,8 @@ import matplotlib
 matplotlib.use("Agg")  # no display anywhere: files only
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+from atomicfile import write_atomic  # noqa: E402  (tools/, on sys.path like this package)
 
 matplotlib.rcParams["agg.path.chunksize"] = 20000
 
@@ -40,8 +41,9 @@ MAX_PLOT_POINTS = 20000
 # 120 dpi, so the envelope looks the same as the full data.
 MAX_BUCKETS = 2000
 CHUNK_BYTES = 4 << 20  # text read per batch by ColumnReader
-_UMASK = os.umask(0o022)
-os.umask(_UMASK)
+# zlib level of the PNGs: 1 encodes several times faster than the default 6 for files
+# about 15 % larger
+PNG_COMPRESS_LEVEL = 1
 
 
 class CsvError(ValueError):
@@ -231,29 +233,31 @@ def new_figure(*, figsize, nrows=1, ncols=1, **subplots_kw):
     return fig, fig.subplots(nrows, ncols, **subplots_kw)
 
 
+def render_png(fig, f, dpi=120, compress_level=PNG_COMPRESS_LEVEL):
+    """Draw fig once with Agg (its layout engine runs inside that one draw) and write it
+    to the binary file f as PNG. Figure.savefig would draw twice for a figure with a
+    layout engine (a layout dry run, then the drawing)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+    fig.set_dpi(dpi)
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    size = canvas.get_width_height(physical=True)
+    Image.frombuffer("RGBA", size, canvas.buffer_rgba(), "raw", "RGBA", 0, 1).save(
+        f, format="png", compress_level=compress_level)
+
+
 def save_figure(fig, out, dpi=120):
-    """Write fig as PNG to out atomically: a temporary file in the same folder, then
-    os.replace; on any error the temporary file is removed and out is left untouched."""
+    """Write fig as PNG to out atomically (atomicfile.write_atomic: a temporary file in
+    the same folder, then os.replace; on error out is left untouched)."""
     out = os.fspath(out)
     parent = os.path.dirname(out)
     if parent:
         os.makedirs(parent, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=parent or ".", prefix="." + os.path.basename(out) + ".",
-                               suffix=".tmp")
     try:
-        with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format="png", dpi=dpi)
-        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes it 0600; a plain open() would not
-        os.replace(tmp, out)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+        return write_atomic(out, lambda f: render_png(fig, f, dpi), binary=True)
     finally:
         plt.close(fig)
-    return out
 
 
 # --- long runs: column reader and streaming envelope --------------------------------------

@@ -16,12 +16,13 @@ import tempfile
 import time
 import unittest
 
-import matplotlib.figure
+import matplotlib.artist
 import numpy as np
 
 TOOLS = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, TOOLS)
 
+import atomicfile  # noqa: E402
 import plot_run  # noqa: E402
 import steerfeel_plots as sp  # noqa: E402
 
@@ -299,19 +300,31 @@ class EnvelopeTest(TempDirTest):
         self.assertEqual(sp.count_lines(self.write("d", "x\n" * 5000), block=7), 5000)
 
 
-class _FailingFigure(matplotlib.figure.Figure):
-    """Writes part of a PNG, then fails, as a full disk or a bug in savefig would."""
-
-    def savefig(self, f, **kw):
-        f.write(b"\x89PNG partial")
-        raise OSError(28, "No space left on device")
+def _fail_half_way(f):
+    """Writes part of a file, then fails, as a full disk or a bug in a renderer would."""
+    f.write(b"\x89PNG partial")
+    raise OSError(28, "No space left on device")
 
 
 class SaveFigureTest(TempDirTest):
     def test_failed_write_leaves_old_file_and_no_temporary(self):
         out = self.write("plot.png", "old content")
         with self.assertRaises(OSError):
-            sp.save_figure(_FailingFigure(), out)
+            atomicfile.write_atomic(out, _fail_half_way, binary=True)
+        with open(out) as f:
+            self.assertEqual(f.read(), "old content")
+        self.assertEqual(os.listdir(self.tmp), ["plot.png"])
+
+    def test_failed_render_leaves_old_file(self):
+        class Broken(matplotlib.artist.Artist):
+            def draw(self, renderer):
+                raise RuntimeError("broken artist")
+
+        fig, ax = sp.new_figure(figsize=(4, 3))
+        ax.add_artist(Broken())
+        out = self.write("plot.png", "old content")
+        with self.assertRaises(RuntimeError):
+            sp.save_figure(fig, out)
         with open(out) as f:
             self.assertEqual(f.read(), "old content")
         self.assertEqual(os.listdir(self.tmp), ["plot.png"])
@@ -672,14 +685,25 @@ class ReportTest(TempDirTest):
         self.assertEqual([n for n in os.listdir(self.tmp) if n.endswith(".tmp")], [])
 
     def test_failed_index_write_keeps_the_old_page(self):
-        import report
         page = self.write("index.html", "old page")
         with self.assertRaises(UnicodeEncodeError):  # fails half-way through the write
-            report.write_atomic(page, "new page " * 1000 + "\udc80")
+            atomicfile.write_atomic(page, lambda f: f.write("new page " * 1000 + "\udc80"))
         with open(page) as f:
             self.assertEqual(f.read(), "old page")
         self.assertEqual(os.listdir(self.tmp), ["index.html"])
-        report.write_atomic(page, "new page")
+        atomicfile.write_atomic(page, lambda f: f.write("new page"))
+        with open(page) as f:
+            self.assertEqual(f.read(), "new page")
+        # and report.py writes its page that way
+        import report
+        self.make_suite()
+        real = report.render
+        report.render = lambda *a: "new page " * 1000 + "\udc80"
+        try:
+            with self.assertRaises(UnicodeEncodeError):
+                report.build_report(self.tmp)
+        finally:
+            report.render = real
         with open(page) as f:
             self.assertEqual(f.read(), "new page")
 
