@@ -225,23 +225,65 @@ def minmax_indices(y, max_points=MAX_PLOT_POINTS):
     return np.unique(np.clip(idx, 0, n - 1))
 
 
+# Fixed margins [in] of new_figure(): what constrained layout picks for the thesis suite's
+# plots (left 0.43-0.77 for the y tick labels and label, bottom 0.48, top 0.25 for the
+# title, 0.13-0.15 between stacked axes) with a little room to spare.
+MARGINS_IN = dict(left=0.85, right=0.12, bottom=0.52, top=0.3, gap=0.18)
+
+
 def new_figure(*, figsize, nrows=1, ncols=1, **subplots_kw):
-    """(figure, axes): a figure outside pyplot's bookkeeping with one layout engine
-    (constrained layout, done once while drawing); save it with save_figure()."""
+    """(figure, axes): a figure outside pyplot's bookkeeping, laid out with fixed margins
+    (MARGINS_IN), so drawing it needs no layout pass; render_png() switches it to
+    constrained layout (one more draw) only if a text then sticks out of the figure."""
     from matplotlib.figure import Figure
-    fig = Figure(figsize=figsize, layout="constrained")
-    return fig, fig.subplots(nrows, ncols, **subplots_kw)
+    w, h = figsize
+    m = MARGINS_IN
+    fig = Figure(figsize=figsize)
+    axes = fig.subplots(nrows, ncols, **subplots_kw)
+    axes_h = (h - m["bottom"] - m["top"] - (nrows - 1) * m["gap"]) / nrows
+    axes_w = (w - m["left"] - m["right"] - (ncols - 1) * m["gap"]) / ncols
+    fig.subplots_adjust(left=m["left"] / w, right=1 - m["right"] / w, bottom=m["bottom"] / h,
+                        top=1 - m["top"] / h, hspace=m["gap"] / axes_h,
+                        wspace=m["gap"] / axes_w)
+    fig._steerfeel_fixed_layout = True
+    return fig, axes
+
+
+def overflowing_texts(fig, renderer):
+    """Texts of fig's axes (titles, axis labels, offset texts, the tick labels in view)
+    that stick out of the figure, as drawn last by renderer."""
+    width, height = fig.canvas.get_width_height(physical=True)
+    out = []
+    for ax in fig.axes:
+        texts = [ax.title, ax._left_title, ax._right_title, ax.xaxis.label, ax.yaxis.label,
+                 ax.xaxis.offsetText, ax.yaxis.offsetText]
+        for axis, (lo, hi) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+            lo, hi = min(lo, hi), max(lo, hi)
+            for tick in axis.majorTicks:
+                if lo <= tick.get_loc() <= hi:
+                    texts += [tick.label1, tick.label2]
+        for t in texts:
+            if not (t.get_visible() and t.get_text()):
+                continue
+            bb = t.get_window_extent(renderer)
+            if bb.x0 < -0.5 or bb.y0 < -0.5 or bb.x1 > width + 0.5 or bb.y1 > height + 0.5:
+                out.append(t)
+    return out
 
 
 def render_png(fig, f, dpi=120, compress_level=PNG_COMPRESS_LEVEL):
-    """Draw fig once with Agg (its layout engine runs inside that one draw) and write it
-    to the binary file f as PNG. Figure.savefig would draw twice for a figure with a
-    layout engine (a layout dry run, then the drawing)."""
+    """Draw fig with Agg and write it to the binary file f as PNG: one draw (a layout
+    engine, if the figure has one, runs inside it; Figure.savefig would add a layout dry
+    run), or two for a new_figure() whose fixed margins turned out too small."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from PIL import Image
     fig.set_dpi(dpi)
     canvas = FigureCanvasAgg(fig)
     canvas.draw()
+    if getattr(fig, "_steerfeel_fixed_layout", False) and overflowing_texts(
+            fig, canvas.get_renderer()):
+        fig.set_layout_engine("constrained")
+        canvas.draw()
     size = canvas.get_width_height(physical=True)
     Image.frombuffer("RGBA", size, canvas.buffer_rgba(), "raw", "RGBA", 0, 1).save(
         f, format="png", compress_level=compress_level)

@@ -17,6 +17,7 @@ import time
 import unittest
 
 import matplotlib.artist
+import matplotlib.layout_engine
 import numpy as np
 
 TOOLS = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -307,6 +308,26 @@ def _fail_half_way(f):
 
 
 class SaveFigureTest(TempDirTest):
+    def test_fixed_margins_unless_a_text_would_stick_out(self):
+        import io
+        fig, ax = sp.new_figure(figsize=(6, 4))
+        ax.plot([0, 1], [0, 1])
+        ax.set_ylabel("torque [N·m]")
+        sp.render_png(fig, io.BytesIO())
+        self.assertIsNone(fig.get_layout_engine())  # no layout pass was needed
+        self.assertEqual(sp.overflowing_texts(fig, fig.canvas.get_renderer()), [])
+        # tick labels far wider than the fixed left margin (0.85 in = 102 px at 120 dpi)
+        fig, ax = sp.new_figure(figsize=(6, 4))
+        ax.plot([0, 1], [0, 1])
+        ax.set_yticks([0, 1], ["a tick label much wider than the margin", "1"])
+        ax.set_title("a title")
+        sp.render_png(fig, io.BytesIO())
+        self.assertIsInstance(fig.get_layout_engine(),
+                              matplotlib.layout_engine.ConstrainedLayoutEngine)
+        renderer = fig.canvas.get_renderer()
+        self.assertEqual(sp.overflowing_texts(fig, renderer), [])
+        self.assertGreaterEqual(ax.get_yticklabels()[0].get_window_extent(renderer).x0, 0)
+
     def test_failed_write_leaves_old_file_and_no_temporary(self):
         out = self.write("plot.png", "old content")
         with self.assertRaises(OSError):
