@@ -27,7 +27,10 @@ import numpy as np  # noqa: E402
 
 from atomicfile import write_atomic  # noqa: E402  (tools/, on sys.path like this package)
 
-matplotlib.rcParams["agg.path.chunksize"] = 20000
+# Agg draws a path in pieces of this many vertices: its cell buffer grows with the area
+# one piece covers, and a min/max envelope zig-zags over the full height (20000: ~45 MiB
+# more peak memory on a one-hour run; 1000: ~10 MiB, and no slower)
+matplotlib.rcParams["agg.path.chunksize"] = 1000
 
 __all__ = [
     "CsvError", "Table", "read_csv", "CURVE_COLUMNS", "curve_groups", "curve_label",
