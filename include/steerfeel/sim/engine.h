@@ -88,6 +88,9 @@ class Simulation {
   /// do not fit (controller period a multiple of dt, delay a multiple of the period).
   explicit Simulation(const Scenario& scenario) : Simulation(scenario, Options{}) {}
   Simulation(const Scenario& scenario, const Options& options);
+  // The plant side refers to the simulation's own copy of the scenario.
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
 
   /// Records also go to `sink` (not owned; must outlive the run). Before the first Step().
   void AddSink(RecordSink* sink) { sinks_.push_back(sink); }
