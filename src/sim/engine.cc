@@ -191,7 +191,13 @@ void Simulation::ControllerTick(double t) {
     // With N periods each way, the command due now answers frame (sent - 2N).
     const std::uint64_t expected = frames_sent_ - 2 * static_cast<std::uint64_t>(delay_periods_);
     if (cmd->answers_sequence < expected) h |= kHealthLinkLate;
-    held_ = *cmd;
+    // Never pass a non-finite value to an actuator: such a command is not applied (the plant
+    // holds the last good one) and is a fault.
+    if (std::isfinite(cmd->torque_ref_Nm) && std::isfinite(cmd->pinion_reference_rad)) {
+      held_ = *cmd;
+    } else {
+      h |= kHealthCommandInvalid;
+    }
   } else if (command_seen_) {
     h |= kHealthLinkMissing;
   }

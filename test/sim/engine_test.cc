@@ -279,6 +279,39 @@ TEST(Engine, MissingLinkDataIsALatchedFault) {
   }
 }
 
+// A link that corrupts the 30th command's torque to NaN (a broken transport or peer).
+class CorruptingLink final : public Link {
+ public:
+  void SendFrame(const control::SensorFrame& f) override { inner_.SendFrame(f); }
+  std::optional<control::ActuatorCommand> ReceiveCommand() override {
+    auto c = inner_.ReceiveCommand();
+    if (c && c->sequence == 30) c->torque_ref_Nm = std::numeric_limits<double>::quiet_NaN();
+    return c;
+  }
+  std::optional<control::SensorFrame> ReceiveFrame() override { return inner_.ReceiveFrame(); }
+  void SendCommand(const control::ActuatorCommand& c) override { inner_.SendCommand(c); }
+
+ private:
+  InProcessLink inner_;
+};
+
+TEST(Engine, ANonFiniteCommandIsNeverAppliedAndIsAFault) {
+  CorruptingLink link;
+  Simulation::Options opt;
+  opt.link = &link;
+  Simulation sim(ReleasedWheel(""), opt);
+  while (!sim.Done()) sim.Step();
+  const Recording& rec = sim.recording();
+  for (std::size_t r = 0; r < rec.rows(); ++r) {
+    ASSERT_TRUE(std::isfinite(rec.at(r, kRefTorque))) << "row " << r;
+  }
+  // Tick 29 (the 30th command) held tick 28's torque.
+  EXPECT_EQ(rec.at(29, kRefTorque), rec.at(28, kRefTorque));
+  EXPECT_TRUE(sim.health().faulted());
+  EXPECT_EQ(sim.health().first_fault_tick(), 29);
+  EXPECT_EQ(sim.health().CountOf(kHealthCommandInvalid), 1);
+}
+
 TEST(Runner, AFaultFailsTheRunEvenWithoutExpectations) {
   // A zero-length link delay line never fails, so use a run whose generator gets a NaN: a
   // non-finite speed profile is refused at load, hence build the scenario in code.

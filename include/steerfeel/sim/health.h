@@ -26,6 +26,7 @@ enum HealthBit : std::uint32_t {
   kHealthLinkMissing = 1u << 14,     // link: no frame or command in a tick after the first
   kHealthLinkLate = 1u << 15,        // link: a command answering an older frame than expected
   kHealthPacerOverrun = 1u << 16,    // pacer: a tick started after its real-time deadline
+  kHealthCommandInvalid = 1u << 17,  // link: a command with a non-finite value (not applied)
 };
 
 constexpr std::uint32_t kHealthStatusMask = 0x000000FFu;
@@ -37,7 +38,7 @@ struct HealthBitName {
 };
 
 /// Every defined bit with its name (summary.json keys, docs/architecture.md).
-inline constexpr std::array<HealthBitName, 13> kHealthBits = {{
+inline constexpr std::array<HealthBitName, 14> kHealthBits = {{
     {kHealthFeelLimited, "feel_limited"},
     {kHealthFfbSaturated, "ffb_saturated"},
     {kHealthRackBlocked, "rack_blocked"},
@@ -51,6 +52,7 @@ inline constexpr std::array<HealthBitName, 13> kHealthBits = {{
     {kHealthLinkMissing, "link_missing"},
     {kHealthLinkLate, "link_late"},
     {kHealthPacerOverrun, "pacer_overrun"},
+    {kHealthCommandInvalid, "command_invalid"},
 }};
 
 constexpr bool IsFault(HealthBit b) { return (b & kHealthFaultMask) != 0; }
