@@ -24,7 +24,7 @@ YAML::Node FindNode(const YAML::Node& n, const std::string& path) {
   }
   if (!n.IsMap()) return n;
   for (const auto& kv : n) {
-    if (kv.first.as<std::string>() != key) continue;
+    if (!kv.first.IsScalar() || kv.first.Scalar() != key) continue;
     if (index >= 0 && kv.second.IsSequence() &&
         static_cast<std::size_t>(index) < kv.second.size()) {
       return FindNode(kv.second[static_cast<std::size_t>(index)], rest);

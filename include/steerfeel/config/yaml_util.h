@@ -4,8 +4,10 @@
 // or plant.
 
 #include <array>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -18,8 +20,29 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Loads a YAML file. @throws ConfigError "FILE: cannot open" / "FILE:LINE: parse error ...".
+/// The largest YAML file LoadYamlFile reads.
+inline constexpr std::uintmax_t kMaxYamlFileBytes = 64ull * 1024 * 1024;
+
+/// Refuses, before anything is opened, a path that is missing, a folder ("is a folder, not a
+/// file"), a device, FIFO or socket ("is not a regular file"), or (max_bytes > 0) a file larger
+/// than max_bytes ("is N bytes, more than the 64 MiB limit for <kind>"). Symlinks are followed.
+/// @throws ConfigError naming the path.
+void CheckRegularFile(const std::string& path, std::uintmax_t max_bytes = 0,
+                      const std::string& kind = "a file");
+
+/// Loads a YAML file: a regular file of at most kMaxYamlFileBytes; a map with a repeated key is
+/// refused ("FILE:LINE: a.b: key 'b' given twice, at line L1 and line L2").
+/// @throws ConfigError "FILE: cannot open" / "FILE:LINE: parse error ...".
 YAML::Node LoadYamlFile(const std::string& path);
+
+enum class NumberParse { kOk, kNotANumber, kOutOfRange };
+
+/// Parses the whole of `text` as a finite decimal number (an optional sign, digits, a point, an
+/// exponent: std::from_chars, no hexadecimal, no "inf"/"nan", no surrounding or trailing text).
+/// Sets `value` only on kOk.
+NumberParse ParseStrictDouble(std::string_view text, double& value);
+/// Parses the whole of `text` as a decimal int (an optional sign and digits only).
+NumberParse ParseStrictInt(std::string_view text, int& value);
 
 /// A map node being read: remembers the file and the dotted path for messages, records which
 /// keys were read, and Finish() rejects every key that was not (unknown keys are errors).
@@ -42,6 +65,9 @@ class MapReader {
     if (v.size() != N) Fail(key, Child(key), "must have " + std::to_string(N) + " elements");
     for (std::size_t i = 0; i < N; ++i) value[i] = v[i];
   }
+  /// `n` (a node under `key`, e.g. an element of its list) as a finite number, strictly (see
+  /// ParseStrictDouble). @throws ConfigError naming the file, line, field, value and rule.
+  double NumberIn(const std::string& key, const YAML::Node& n) const;
   /// Marks a key as read (for keys the caller parses itself).
   void MarkRead(const std::string& key) { read_.push_back(key); }
   /// A nested map (marks the key as read).
