@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <system_error>
 
 namespace steerfeel::sim {
 namespace {
@@ -51,19 +53,28 @@ bool Passes(const Expectation& e, double v) {
 MetricAccumulator::MetricAccumulator(const std::string& expression, std::optional<double> from_s,
                                      std::optional<double> to_s)
     : expression_(expression), from_s_(from_s), to_s_(to_s) {
-  const auto open = expression.find('('), close = expression.rfind(')');
-  if (open == std::string::npos || close == std::string::npos || close < open) {
+  const auto open = expression.find('(');
+  const auto close = open == std::string::npos ? open : expression.find(')', open);
+  if (open == std::string::npos || close == std::string::npos) {
     throw std::invalid_argument("metric '" + expression + "': expected fn(column[, number])");
+  }
+  if (const std::string rest = Trim(expression.substr(close + 1)); !rest.empty()) {
+    throw std::invalid_argument("metric '" + expression + "': unexpected text '" + rest +
+                                "' after the closing parenthesis");
   }
   const std::string fn = Trim(expression.substr(0, open));
   std::string args = expression.substr(open + 1, close - open - 1);
   std::optional<double> param;
   if (const auto comma = args.find(','); comma != std::string::npos) {
-    try {
-      param = std::stod(args.substr(comma + 1));
-    } catch (const std::exception&) {
+    // The whole argument, strictly ("0.05abc" is not 0.05).
+    const std::string text = Trim(args.substr(comma + 1));
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || ec != std::errc() || end != text.data() + text.size() ||
+        !std::isfinite(v)) {
       throw std::invalid_argument("metric '" + expression + "': second argument is not a number");
     }
+    param = v;
     args = args.substr(0, comma);
   }
   if (const auto minus = args.find(" - "); minus == std::string::npos) {
@@ -100,6 +111,10 @@ MetricAccumulator::MetricAccumulator(const std::string& expression, std::optiona
     if (!param) throw std::invalid_argument("metric '" + expression + "': needs " + what);
     return *param;
   };
+  if (param && fn_ != Fn::kSettlingTime && fn_ != Fn::kBreakaway) {
+    throw std::invalid_argument("metric '" + expression + "': " + fn +
+                                "() takes one argument, a column");
+  }
   if (fn_ == Fn::kSettlingTime) {
     param_ = need_param("a band, e.g. settling_time(wheel_angle_rad, 0.05)");
   } else if (fn_ == Fn::kBreakaway) {

@@ -349,6 +349,17 @@ TEST(MetricAccumulator, BadExpressionsFailAtConstructionWithTheirMessages) {
        "settling_time(wheel_angle_rad, 0.05)"},
       {"mean(ref_torque_Nm - bogus_Nm)",
        "metric 'mean(ref_torque_Nm - bogus_Nm)': unknown column 'bogus_Nm'"},
+      {"max(wheel_angle_rad) junk",
+       "metric 'max(wheel_angle_rad) junk': unexpected text 'junk' after the closing "
+       "parenthesis"},
+      {"max(wheel_angle_rad))",
+       "metric 'max(wheel_angle_rad))': unexpected text ')' after the closing parenthesis"},
+      {"settling_time(wheel_angle_rad, 0.05abc)",
+       "metric 'settling_time(wheel_angle_rad, 0.05abc)': second argument is not a number"},
+      {"breakaway(ref_torque_Nm, inf)",
+       "metric 'breakaway(ref_torque_Nm, inf)': second argument is not a number"},
+      {"max(wheel_angle_rad, 3)",
+       "metric 'max(wheel_angle_rad, 3)': max() takes one argument, a column"},
   };
   for (const auto& c : cases) {
     try {
