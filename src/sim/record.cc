@@ -8,6 +8,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "steerfeel/config/yaml_util.h"
+
 namespace steerfeel::sim {
 
 const std::array<std::string, kColumnCount>& ColumnNames() {
@@ -221,6 +223,7 @@ void CsvSink::Close() {
 }
 
 Recording ReadRecordCsv(const std::string& path) {
+  config::CheckRegularFile(path);  // not a folder, a device or a FIFO (ConfigError: runtime_error)
   std::ifstream f(path);
   if (!f) throw std::runtime_error(path + ": cannot open");
   std::string line;

@@ -13,6 +13,7 @@
 #include "steerfeel/config/yaml_util.h"
 #include "steerfeel/plant/piecewise_linear.h"
 #include "steerfeel/plant/track.h"
+#include "scenario_checks.h"
 
 namespace steerfeel::sim {
 
@@ -70,18 +71,13 @@ std::string Text(double v) {
 Profile ReadProfile(MapReader& r, const std::string& key, double scale) {
   const YAML::Node n = r.Child(key);
   r.MarkRead(key);
-  if (!n.IsSequence() || n.size() == 0) r.Fail(key, n, "must be a list of [t_s, value] pairs");
+  if (!n.IsDefined() || !n.IsSequence() || n.size() == 0) {
+    r.Fail(key, n, "must be a list of [t_s, value] pairs");
+  }
   std::vector<std::pair<double, double>> knots;
   for (const auto& e : n) {
     if (!e.IsSequence() || e.size() != 2) r.Fail(key, e, "each entry must be [t_s, value]");
-    double t = 0, v = 0;
-    try {
-      t = e[0].as<double>();
-      v = e[1].as<double>();
-    } catch (const YAML::Exception&) {
-      r.Fail(key, e, "each entry must be two numbers [t_s, value]");
-    }
-    if (!std::isfinite(t) || !std::isfinite(v)) r.Fail(key, e, "values must be finite");
+    const double t = r.NumberIn(key, e[0]), v = r.NumberIn(key, e[1]);
     if (!knots.empty() && !(t > knots.back().first)) r.Fail(key, e, "times must increase");
     knots.emplace_back(t, v * scale);
   }
@@ -163,17 +159,13 @@ DriverPhaseSpec ReadPhase(MapReader& r, const std::string& scenario_file) {
   } else if (t == "torque_profile") {
     const YAML::Node n = r.Child("knots");
     r.MarkRead("knots");
-    if (!n.IsSequence() || n.size() == 0) {
+    if (!n.IsDefined() || !n.IsSequence() || n.size() == 0) {  // a missing key: a zombie node
       r.Fail("knots", n, "must be a list of [t_s, torque_Nm] pairs");
     }
     std::vector<plant::TorqueKnot> knots;
     for (const auto& e : n) {
       if (!e.IsSequence() || e.size() != 2) r.Fail("knots", e, "each entry must be [t_s, torque_Nm]");
-      try {
-        knots.push_back({e[0].as<double>(), e[1].as<double>()});
-      } catch (const YAML::Exception&) {
-        r.Fail("knots", e, "each entry must be two numbers");
-      }
+      knots.push_back({r.NumberIn("knots", e[0]), r.NumberIn("knots", e[1])});
     }
     spec.make = [knots] { return std::make_unique<plant::TorqueProfilePhase>(knots); };
   } else if (t == "breakaway") {
@@ -191,6 +183,7 @@ DriverPhaseSpec ReadPhase(MapReader& r, const std::string& scenario_file) {
     if (track_file.empty()) r.Fail("track", r.Child("track"), "is required (a CSV of x_m,y_m)");
     std::shared_ptr<const plant::Track> track;
     try {
+      config::CheckRegularFile(Resolve(scenario_file, track_file));
       track = std::make_shared<const plant::Track>(
           plant::Track::FromCsv(Resolve(scenario_file, track_file), closed));
     } catch (const std::exception& e) {
@@ -314,8 +307,8 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment) {
 
 Scenario LoadScenario(const std::string& file, const std::vector<std::string>& overrides) {
   YAML::Node root = config::LoadYamlFile(file);
+  MapReader r(root, file, "");  // a map (before --set writes into it); shares root's content
   for (const auto& o : overrides) ApplyOverride(root, o);
-  MapReader r(root, file, "");
   Scenario s;
   s.file = file;
   s.source = YAML::Clone(root);
@@ -327,6 +320,7 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
   if (!(s.duration_s > 0)) r.Fail("duration_s", r.Child("duration_s"), "must be > 0");
   r.Read("dt_s", s.dt_s);
   if (!(s.dt_s > 0 && s.dt_s <= 0.05)) r.Fail("dt_s", r.Child("dt_s"), "must be in (0, 0.05] s");
+  detail::CheckStepCount(r, s.duration_s, s.dt_s);
   int seed = 1;
   r.Read("seed", seed);
   s.seed = static_cast<std::uint64_t>(seed);
@@ -487,6 +481,7 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
       for (const auto& e : x) {
         MapReader er(e, file, "expect[" + std::to_string(i++) + "]");
         s.expect.push_back(ReadExpectation(er));
+        detail::CheckExpectation(er, s.expect.back(), s);
       }
     }
   }

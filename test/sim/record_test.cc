@@ -116,6 +116,21 @@ TEST(ReadRecordCsv, ReadsBackWhatTheSinkWrote) {
   EXPECT_DOUBLE_EQ(back.at(1, kRefTorque), 2.0 + 0.1 * static_cast<double>(kRefTorque));
 }
 
+TEST(ReadRecordCsv, OnlyARegularFileIsRead) {
+  const std::string dir = steerfeel::testing::TestTempDir();
+  auto message = [](const std::string& path) {
+    try {
+      (void)ReadRecordCsv(path);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(dir).find(dir + ": is a folder, not a file"), std::string::npos) << message(dir);
+  EXPECT_NE(message("/dev/null").find("/dev/null: is not a regular file"), std::string::npos)
+      << message("/dev/null");
+}
+
 TEST(ReadRecordCsv, AMeasurementWithSomeColumnsInItsOwnOrder) {
   const std::string path = steerfeel::testing::WriteTestFile(
       "measured.csv",
