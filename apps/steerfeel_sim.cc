@@ -14,6 +14,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -70,16 +71,36 @@ int main(int argc, char** argv) {
 
   // Collect files; load (and so validate) every scenario before running any.
   std::vector<std::string> files;
+  // Filesystem errors (a symlink loop, an unreadable folder) are messages and exit code 2.
   for (const auto& in : inputs) {
-    if (fs::is_directory(in)) {
+    std::error_code ec;
+    const fs::file_status st = fs::status(in, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory) {
+      app.Error(in + ": cannot read (" + ec.message() + ")");
+      return apps::kExitUsage;
+    }
+    if (fs::is_directory(st)) {
       std::vector<std::string> found;
-      for (const auto& e : fs::directory_iterator(in)) {
-        if (e.is_regular_file() && e.path().extension() == ".yaml") found.push_back(e.path());
+      fs::directory_iterator it(in, ec);
+      for (; !ec && it != fs::directory_iterator(); it.increment(ec)) {
+        const fs::path& p = it->path();
+        if (p.extension() != ".yaml") continue;
+        std::error_code entry_ec;
+        const bool regular = it->is_regular_file(entry_ec);
+        if (entry_ec) {
+          app.Error(p.string() + ": cannot read (" + entry_ec.message() + ")");
+          return apps::kExitUsage;
+        }
+        if (regular) found.push_back(p);
+      }
+      if (ec) {
+        app.Error(in + ": cannot read the folder (" + ec.message() + ")");
+        return apps::kExitUsage;
       }
       std::sort(found.begin(), found.end());
       if (found.empty()) app.UsageError(in + ": no *.yaml scenario files");
       files.insert(files.end(), found.begin(), found.end());
-    } else if (fs::exists(in)) {
+    } else if (fs::exists(st)) {
       files.push_back(in);
     } else {
       app.UsageError(in + ": no such file or folder");

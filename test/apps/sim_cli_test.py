@@ -6,6 +6,7 @@ import datetime
 import json
 import os
 import shlex
+import shutil
 import socket
 import subprocess
 import sys
@@ -184,6 +185,60 @@ class SimTool(common_cli.CommonCli, unittest.TestCase):
             self.assertEqual(r.returncode, 2, jobs)
             self.assertIn("--jobs", r.stderr)
 
+
+    def test_filesystem_errors_are_messages_with_exit_2(self):
+        # A symlink loop given directly, and one inside a folder of scenarios.
+        loop = os.path.join(self.d, "loop.yaml")
+        os.symlink(loop, loop)
+        r = run(loop, "-o", os.path.join(self.d, "out"), "--no-plots")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("loop.yaml", r.stderr)
+        self.assertNotIn("terminate", r.stderr)
+        folder = os.path.join(self.d, "suite")
+        os.mkdir(folder)
+        with open(os.path.join(folder, "ok.yaml"), "w") as f:
+            f.write(SCENARIO.format(name="ok", op="above"))
+        inner = os.path.join(folder, "bad.yaml")
+        os.symlink(inner, inner)
+        r = run(folder, "-o", os.path.join(self.d, "out"), "--no-plots")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("bad.yaml", r.stderr)
+        self.assertNotIn("terminate", r.stderr)
+        # A folder given as a scenario's params file, and a device.
+        p = self.write("dev.yaml", "duration_s: 1\nvehicle: {params: /dev/zero}\n")
+        r = run(p, "-o", os.path.join(self.d, "out"), "--no-plots")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("/dev/zero: is not a regular file", r.stderr)
+
+    def test_unreadable_folder_is_a_message_with_exit_2(self):
+        # Root reads any folder: run as nobody then (setpriv), or skip.
+        prefix = []
+        if os.geteuid() == 0:
+            setpriv = shutil.which("setpriv")
+            if not setpriv:
+                self.skipTest("root reads any folder and there is no setpriv")
+            prefix = [setpriv, "--reuid=65534", "--regid=65534", "--clear-groups"]
+            os.chmod(self.d, 0o755)
+        folder = os.path.join(self.d, "locked")
+        os.mkdir(folder)
+        os.chmod(folder, 0)
+        try:
+            r = subprocess.run([*prefix, EXE, folder, "-o", os.path.join(self.d, "out"),
+                                "--no-plots"], capture_output=True, text=True)
+        finally:
+            os.chmod(folder, 0o700)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("locked", r.stderr)
+        self.assertNotIn("terminate", r.stderr)
+
+    def test_bad_metric_is_a_load_error_with_exit_2(self):
+        p = self.write("metric.yaml", SCENARIO.format(name="m", op="above").replace(
+            "max(wheel_angle_rad)", "max(wheel_angle_rad) junk"))
+        r = run(p, "-o", os.path.join(self.d, "out"), "--no-plots")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("metric.yaml:7", r.stderr)
+        self.assertIn("expect[0].metric", r.stderr)
+        self.assertIn("max(wheel_angle_rad) junk", r.stderr)
 
 if __name__ == "__main__":
     unittest.main(argv=[sys.argv[0], "-v"])
