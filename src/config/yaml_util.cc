@@ -49,6 +49,8 @@ std::string ChildPath(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
 
+}  // namespace
+
 // yaml-cpp keeps every entry of a map with a repeated key and lookups find the first: reject it.
 void RejectDuplicateKeys(const std::string& file, const YAML::Node& n, const std::string& path) {
   if (n.IsSequence()) {
@@ -72,8 +74,6 @@ void RejectDuplicateKeys(const std::string& file, const YAML::Node& n, const std
     RejectDuplicateKeys(file, kv.second, ChildPath(path, k));
   }
 }
-
-}  // namespace
 
 YAML::Node LoadYamlFile(const std::string& path) {
   CheckRegularFile(path, kMaxYamlFileBytes, "a YAML file");

@@ -288,6 +288,7 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw ConfigError("--set " + assignment + ": value is not valid YAML: " + e.msg);
   }
+  config::RejectDuplicateKeys("--set " + assignment, value, path);
   std::vector<std::string> keys;
   std::stringstream ss(path);
   for (std::string k; std::getline(ss, k, '.');) keys.push_back(k);

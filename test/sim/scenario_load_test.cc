@@ -133,6 +133,12 @@ TEST(ScenarioFiles, OnlyRegularFilesAreRead) {
   ExpectError(dir, {dir, "is a folder, not a file"});
 }
 
+TEST(ScenarioFiles, DuplicateKeysInASetValueAreRefused) {
+  ExpectError(Write("setdup.yaml", "duration_s: 1\n"),
+              {"--set vehicle={speed_kmh: 30, speed_kmh: 40}", "vehicle.speed_kmh", "given twice"},
+              {"vehicle={speed_kmh: 30, speed_kmh: 40}"});
+}
+
 TEST(ScenarioFiles, DuplicateKeysInAScenarioAreRefused) {
   ExpectError(Write("dup.yaml", "duration_s: 1\nvehicle: {speed_kmh: 30}\nduration_s: 2\n"),
               {"dup.yaml:3", "duration_s", "given twice", "line 1", "line 3"});

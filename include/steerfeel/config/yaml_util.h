@@ -30,6 +30,12 @@ inline constexpr std::uintmax_t kMaxYamlFileBytes = 64ull * 1024 * 1024;
 void CheckRegularFile(const std::string& path, std::uintmax_t max_bytes = 0,
                       const std::string& kind = "a file");
 
+/// Refuses a map anywhere under `n` with a repeated key (yaml-cpp keeps both entries and its
+/// lookups find the first): "ORIGIN:LINE: PATH.KEY: key 'KEY' given twice, at line L1 and line
+/// L2". `path` is the dotted path of `n` itself. @throws ConfigError.
+void RejectDuplicateKeys(const std::string& origin, const YAML::Node& n,
+                         const std::string& path = "");
+
 /// Loads a YAML file: a regular file of at most kMaxYamlFileBytes; a map with a repeated key is
 /// refused ("FILE:LINE: a.b: key 'b' given twice, at line L1 and line L2").
 /// @throws ConfigError "FILE: cannot open" / "FILE:LINE: parse error ...".
