@@ -355,7 +355,10 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
     }
     std::string params;
     v.Read("params", params);
-    if (!params.empty()) s.vehicle = config::LoadVehicleParams(Resolve(file, params));
+    if (!params.empty()) {
+      detail::CheckParamsFile(v, "params", Resolve(file, params));
+      s.vehicle = config::LoadVehicleParams(Resolve(file, params));
+    }
     if (v.Has("set")) {
       MapReader set = v.Sub("set");
       config::ApplyVehicleYaml(set, s.vehicle);
@@ -385,7 +388,10 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
     MapReader g = r.Sub("rig");
     std::string params;
     g.Read("params", params);
-    if (!params.empty()) s.rig = config::LoadRigParams(Resolve(file, params));
+    if (!params.empty()) {
+      detail::CheckParamsFile(g, "params", Resolve(file, params));
+      s.rig = config::LoadRigParams(Resolve(file, params));
+    }
     if (g.Has("set")) {
       MapReader set = g.Sub("set");
       config::ApplyRigYaml(set, s.rig);
@@ -411,7 +417,10 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
     MapReader f = r.Sub("feel");
     std::string params;
     f.Read("params", params);
-    if (!params.empty()) s.feel = config::LoadFeelParams(Resolve(file, params));
+    if (!params.empty()) {
+      detail::CheckParamsFile(f, "params", Resolve(file, params));
+      s.feel = config::LoadFeelParams(Resolve(file, params));
+    }
     if (f.Has("features")) {
       // Same forms as in a feel file: a list or "default"/"all"/"a,b".
       YAML::Node wrapper(YAML::NodeType::Map);

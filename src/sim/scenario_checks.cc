@@ -51,4 +51,12 @@ void CheckExpectation(const config::MapReader& r, const Expectation& e, const Sc
   }
 }
 
+void CheckParamsFile(const config::MapReader& r, const std::string& key, const std::string& path) {
+  try {
+    config::CheckRegularFile(path, config::kMaxYamlFileBytes, "a YAML file");
+  } catch (const config::ConfigError& e) {  // "PATH: is a folder, not a file"
+    r.Fail(key, r.Child(key), e.what());
+  }
+}
+
 }  // namespace steerfeel::sim::detail

@@ -18,4 +18,8 @@ void CheckStepCount(const config::MapReader& root, double duration_s, double dt_
 /// `r` is the expectation's map. @throws ConfigError naming the file, the line, the expression.
 void CheckExpectation(const config::MapReader& r, const Expectation& e, const Scenario& s);
 
+/// Refuses a `params:` file that is missing, a folder, a device or FIFO, or too large, at the
+/// scenario's line and field (r's `key`), before the params loader opens it.
+void CheckParamsFile(const config::MapReader& r, const std::string& key, const std::string& path);
+
 }  // namespace steerfeel::sim::detail

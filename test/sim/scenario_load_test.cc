@@ -124,8 +124,11 @@ TEST(ScenarioSteps, OverflowingStepCountIsRefusedAtLoad) {
 TEST(ScenarioFiles, OnlyRegularFilesAreRead) {
   const std::string dir = steerfeel::testing::TestTempDir();
   ExpectError(Write("zero.yaml", "vehicle: {params: /dev/zero}\n"),
-              {"/dev/zero", "not a regular file"});
-  ExpectError(Write("dirp.yaml", "rig: {params: " + dir + "}\n"), {dir, "is a folder, not a file"});
+              {"zero.yaml:1", "vehicle.params", "/dev/zero", "not a regular file"});
+  ExpectError(Write("dirp.yaml", "rig: {params: " + dir + "}\n"),
+              {"dirp.yaml:1", "rig.params", dir, "is a folder, not a file"});
+  ExpectError(Write("fifo.yaml", "duration_s: 1\nfeel:\n  params: /dev/null\n"),
+              {"fifo.yaml:3", "feel.params", "/dev/null", "not a regular file"});
   ExpectError(Write("trk.yaml", "driver:\n  - {type: path_following, track: /dev/null}\n"),
               {"trk.yaml:2", "driver[0].track", "/dev/null", "not a regular file"});
   ExpectError(Write("trk2.yaml", "driver:\n  - {type: path_following, track: " + dir + "}\n"),
