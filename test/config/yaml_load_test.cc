@@ -126,6 +126,11 @@ TEST(OnlyRegularFiles, AFolderADeviceOrAFifoIsRefusedWithoutReading) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   ExpectHas(LoadError(fifo), {fifo, "not a regular file"});
   ExpectHas(LoadError(dir + "/missing.yaml"), {"missing.yaml", "cannot open"});
+  // A symlink loop is a ConfigError naming it (a regression test: it already was one).
+  const std::string loop = dir + "/loop.yaml";
+  std::filesystem::remove(loop);
+  std::filesystem::create_symlink(loop, loop);
+  ExpectHas(LoadError(loop), {loop, "cannot open"});
 }
 
 TEST(OnlyRegularFiles, AYamlFileLargerThan64MiBIsRefusedWithTheLimit) {
