@@ -14,7 +14,15 @@ run its expectations, metrics, the tables above, notes and every *.png of its
 folder (relative links). With --plots, runs that have a run.csv but no PNG are
 plotted first (plot_run.py), in a pool of --jobs processes (default: one per
 CPU). Files are written under a temporary name and renamed into place. Exit
-code 1 if no run was found or a file could not be written.
+code 1 if no run was found, a file could not be written or a run could not be
+plotted (the page is still written, showing why).
+
+OUT_DIR/runs.json ({"runs": [NAME, ...]}, written by steerfeel-sim) lists the
+run folders of the last invocation: when it exists, exactly those runs are
+shown (a listed folder without summary.json is shown as an error; stale folders
+of earlier invocations are not shown), and with --plots a run whose PNGs are
+older than its run.csv is plotted again. A summary with "checked": false (no
+expectations) is shown as NOCHECK, neither passed nor failed.
 """
 
 import argparse
@@ -22,6 +30,7 @@ import json
 import math
 import multiprocessing
 import os
+import re
 import sys
 import urllib.parse
 from concurrent.futures import ProcessPoolExecutor
@@ -46,11 +55,45 @@ def fmt(v):
     return str(v)
 
 
+NOCHECK = "NOCHECK"  # run["passed"] of a run that ran without fault but checked nothing
+# A run folder's name (as steerfeel-sim allows it): never leaves OUT_DIR.
+RUN_NAME = re.compile(r"[A-Za-z0-9_.-]{1,100}")
+
+
 def verdict_of(flag):
+    if flag == NOCHECK:
+        return NOCHECK
     return {True: "PASS", False: "FAIL"}.get(flag, "NONE")
 
 
+class RunsJsonError(ValueError):
+    pass
+
+
+def listed_runs(out_dir):
+    """The run folders named by OUT_DIR/runs.json, or None when there is none."""
+    path = os.path.join(out_dir, "runs.json")
+    if not os.path.exists(path):
+        return None
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = json.load(f)
+    except (OSError, ValueError) as e:
+        raise RunsJsonError(f"{path}: {e}") from None
+    names = doc.get("runs") if isinstance(doc, dict) else None
+    if not isinstance(names, list):
+        raise RunsJsonError(f"{path}: must be an object with a list \"runs\"")
+    for n in names:
+        if not isinstance(n, str) or not RUN_NAME.fullmatch(n) or n in (".", ".."):
+            raise RunsJsonError(f"{path}: runs: {n!r} is not a run folder name "
+                                "(letters, digits, '_', '-', '.'; not '.' or '..')")
+    return [os.path.join(out_dir, n) for n in names]
+
+
 def find_runs(out_dir):
+    listed = listed_runs(out_dir)
+    if listed is not None:
+        return listed
     runs = []
     for root, dirs, files in os.walk(out_dir):
         dirs.sort()
@@ -80,11 +123,15 @@ def load_run(out_dir, run_dir):
     if not isinstance(passed, bool):
         flags = [e.get("passed") for e in run["expectations"]]
         passed = all(f is True for f in flags) if flags else None
+    if passed is True and s.get("checked") is False:
+        passed = NOCHECK
     run["passed"] = False if run["error"] else passed
     return run
 
 
 def pngs_of(run_dir):
+    if not os.path.isdir(run_dir):  # a run listed in runs.json whose folder is gone
+        return []
     return sorted(n for n in os.listdir(run_dir) if n.lower().endswith(".png"))
 
 
@@ -129,8 +176,11 @@ def render(out_dir, runs, title):
     env.filters["verdict"] = verdict_of
     n_pass = sum(r["passed"] is True for r in runs)
     n_fail = sum(r["passed"] is False for r in runs)
-    n_none = len(runs) - n_pass - n_fail
+    n_nocheck = sum(r["passed"] == NOCHECK for r in runs)
+    n_none = len(runs) - n_pass - n_fail - n_nocheck
     counts = f"{len(runs)} runs: {n_pass} passed, {n_fail} failed"
+    if n_nocheck:
+        counts += f", {n_nocheck} not checked"
     if n_none:
         counts += f", {n_none} without verdict"
     return env.get_template("index.html.j2").render(
@@ -149,11 +199,22 @@ def _plot_one(run_dir):
         return [], [], str(e)
 
 
-def plot_runs(runs, jobs):
-    """Plot the runs that have a run.csv but no PNG, in up to `jobs` processes (largest
-    run.csv first, so the long ones do not come last)."""
-    todo = [r for r in runs
-            if not pngs_of(r["dir"]) and os.path.exists(os.path.join(r["dir"], "run.csv"))]
+def needs_plot(run_dir, stale_check):
+    """A run.csv and no PNG; with stale_check also a PNG older than the run.csv."""
+    csv = os.path.join(run_dir, "run.csv")
+    if not os.path.isdir(run_dir) or not os.path.exists(csv):
+        return False
+    pngs = pngs_of(run_dir)
+    if not pngs:
+        return True
+    return stale_check and any(os.path.getmtime(os.path.join(run_dir, n)) < os.path.getmtime(csv)
+                               for n in pngs)
+
+
+def plot_runs(runs, jobs, stale_check=False):
+    """Plot the runs that have a run.csv but no PNG (with stale_check: or an older one), in up
+    to `jobs` processes (largest run.csv first, so the long ones do not come last)."""
+    todo = [r for r in runs if needs_plot(r["dir"], stale_check)]
     todo.sort(key=lambda r: -os.path.getsize(os.path.join(r["dir"], "run.csv")))
     if not todo:
         return
@@ -181,9 +242,10 @@ def plot_runs(runs, jobs):
 
 def build_report(out_dir, plots=False, title=None, jobs=None):
     """Write out_dir/index.html; return (path, runs)."""
+    listed = listed_runs(out_dir) is not None
     runs = [load_run(out_dir, d) for d in find_runs(out_dir)]
     if plots:
-        plot_runs(runs, jobs or os.cpu_count() or 1)
+        plot_runs(runs, jobs or os.cpu_count() or 1, stale_check=listed)
     title = title or f"steerfeel suite report — {os.path.basename(os.path.abspath(out_dir))}"
     path = os.path.join(out_dir, "index.html")
     page = render(out_dir, runs, title)
@@ -208,7 +270,7 @@ def main(argv=None):
         return 1
     try:
         path, runs = build_report(args.out_dir, args.plots, args.title, args.jobs)
-    except OSError as e:
+    except (OSError, RunsJsonError) as e:
         print(f"report: error: {e}", file=sys.stderr)
         return 1
     for r in runs:
@@ -219,6 +281,11 @@ def main(argv=None):
     print(f"{path}: {len(runs)} runs, {n_pass} passed, {n_fail} failed")
     if not runs:
         print(f"report: error: no summary.json under {args.out_dir}", file=sys.stderr)
+        return 1
+    unplotted = [r["name"] for r in runs if r.get("plot_error")]
+    if unplotted:
+        print(f"report: error: {len(unplotted)} run{'s' if len(unplotted) > 1 else ''} could "
+              f"not be plotted: {', '.join(unplotted)}", file=sys.stderr)
         return 1
     return 0
 

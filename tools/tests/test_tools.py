@@ -686,7 +686,9 @@ class ReportTest(TempDirTest):
         with open(os.path.join(self.tmp, "rtc_3_6", "run.csv"), "a") as f:
             f.write("1,2,oops\n")
         r = run_tool("report.py", self.tmp, "--plots", "--jobs", "2")
-        self.assertEqual(r.returncode, 0, r.stderr)
+        # A plot that could not be drawn is a failed report (issue 10), after the page is written.
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("report: error: 1 run could not be plotted", r.stderr)
         self.assertIn("missing column 'wheel_rate_rads'", r.stderr)
         page = self.read_page()
         self.assertIn("missing column &#39;wheel_rate_rads&#39;: its traces are left out", page)
@@ -727,6 +729,60 @@ class ReportTest(TempDirTest):
             report.render = real
         with open(page) as f:
             self.assertEqual(f.read(), "new page")
+
+    # ---- issue 10: runs.json (the runs of the last steerfeel-sim invocation) ----
+
+    def write_runs_json(self, runs):
+        self.write("runs.json", json.dumps({"runs": runs}))
+
+    def test_runs_json_selects_exactly_its_runs(self):
+        self.make_suite()
+        self.write_runs_json(["weave_60", "rtc_3_6"])
+        r = run_tool("report.py", self.tmp)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        page = self.read_page()
+        self.assertIn("2 runs: 1 passed, 1 failed", page)
+        self.assertNotIn("ramp_steer_30", page)
+        # A listed run without summary.json is an error on the page, not left out.
+        self.write_runs_json(["weave_60", "gone"])
+        r = run_tool("report.py", self.tmp)
+        self.assertIn("gone/summary.json", r.stderr)
+        self.assertIn("2 runs: 1 passed, 1 failed", self.read_page())
+
+    def test_bad_runs_json_is_an_error_naming_the_file(self):
+        self.make_suite()
+        for bad in ('{"runs": ["../x"]}', '{"runs": "weave_60"}', "[1]", "{not json",
+                    '{"runs": ["a/b"]}', '{"runs": [".."]}'):
+            self.write("runs.json", bad)
+            r = run_tool("report.py", self.tmp)
+            self.assertEqual(r.returncode, 1, bad)
+            self.assertIn("runs.json", r.stderr)
+            self.assertNotIn("Traceback", r.stderr)
+
+    def test_runs_json_replots_a_png_older_than_its_run_csv(self):
+        self.make_suite()
+        self.write_runs_json(["weave_60"])
+        png = os.path.join(self.tmp, "weave_60", "time_series.png")
+        self.write("weave_60/time_series.png", "stale")
+        old = os.path.getmtime(os.path.join(self.tmp, "weave_60", "run.csv")) - 100
+        os.utime(png, (old, old))
+        r = run_tool("report.py", self.tmp, "--plots")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        assert_png(self, png)
+
+    def test_a_run_without_checks_has_no_pass(self):
+        d = os.path.join(self.tmp, "none")
+        os.makedirs(d)
+        s = summary("none", True, [])
+        s["checked"] = False
+        with open(os.path.join(d, "summary.json"), "w") as f:
+            json.dump(s, f)
+        r = run_tool("report.py", self.tmp)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        page = self.read_page()
+        self.assertIn("1 runs: 0 passed, 0 failed, 1 not checked", page)
+        self.assertIn("NOCHECK", page)
+        self.assertNotIn('class="PASS"', page)
 
     def test_no_runs_is_an_error(self):
         r = run_tool("report.py", self.tmp)
