@@ -312,6 +312,16 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment) {
   node[keys.back()] = value;
 }
 
+bool IsSafeRunName(const std::string& name) {
+  if (name.empty() || name.size() > 100 || name == "." || name == "..") return false;
+  for (const char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
 Scenario LoadScenario(const std::string& file, const std::vector<std::string>& overrides) {
   YAML::Node root = config::LoadYamlFile(file);
   for (const auto& o : overrides) ApplyOverride(root, o);
@@ -320,7 +330,15 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
   s.file = file;
   s.source = YAML::Clone(root);
   r.Read("name", s.name);
-  if (s.name.empty()) s.name = std::filesystem::path(file).stem().string();
+  if (s.name.empty()) {
+    s.name = std::filesystem::path(file).stem().string();
+    if (!IsSafeRunName(s.name)) {
+      throw ConfigError(file + ": scenario name '" + s.name + "' (from the file name; no name: "
+                        "given): " + kRunNameRule);
+    }
+  } else if (!IsSafeRunName(s.name)) {
+    r.Fail("name", r.Child("name"), kRunNameRule);
+  }
   r.Read("description", s.description);
   r.Read("notes", s.notes);
   r.Read("duration_s", s.duration_s);

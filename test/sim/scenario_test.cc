@@ -166,5 +166,19 @@ TEST(Scenario, VehicleModelIsChecked) {
                config::ConfigError);
 }
 
+// Issue 10: a name becomes a folder under OUT, so it may not leave OUT or name OUT itself.
+TEST(Scenario, NamesThatWouldLeaveTheOutputFolderAreRefusedNamingFileLineAndName) {
+  for (const std::string& bad : std::vector<std::string>{"../x", "a/b", "/abs", ".", "..", "a b", "x\\y", "$(touch P)",
+                                std::string(101, 'n')}) {
+    const std::string f = Write("badname.yaml", "duration_s: 1\nname: '" + bad + "'\n");
+    ExpectError(f, {"badname.yaml:2", "name", bad.substr(0, 20), "letters, digits"});
+  }
+  for (const std::string& good : std::vector<std::string>{"ok", "A-b_c.1", "..x", std::string(100, 'n')}) {
+    EXPECT_EQ(LoadScenario(Write("goodname.yaml", "name: '" + good + "'\n")).name, good);
+  }
+  // The name taken from the file's stem is checked the same way.
+  ExpectError(Write("bad name.yaml", "duration_s: 1\n"), {"bad name", "letters, digits"});
+}
+
 }  // namespace
 }  // namespace steerfeel::sim

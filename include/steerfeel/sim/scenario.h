@@ -97,10 +97,17 @@ struct Scenario {
 /// scenario has no source (built in code).
 std::string ResolvedScenarioYaml(const Scenario& sc);
 
+/// What a scenario name may be, since it names the run's folder OUT/NAME: 1 to 100 of letters,
+/// digits, '_', '-' and '.', but not "." or ".." (so it never leaves OUT nor reaches a shell).
+inline constexpr const char* kRunNameRule =
+    "a scenario name must be 1 to 100 letters, digits, '_', '-' or '.' (not '.' or '..'), "
+    "since it names the run's folder under OUT";
+bool IsSafeRunName(const std::string& name);
+
 /// Reads a scenario file; `overrides` are "dotted.key=value" pairs applied to the YAML before
 /// it is interpreted (the --set option of steerfeel-sim; the value is parsed as YAML).
 /// Parameter files named in the scenario are resolved relative to the scenario's folder.
-/// @throws config::ConfigError naming the file, line, field and rule.
+/// @throws config::ConfigError naming the file, line, field and rule (also for an unsafe name).
 Scenario LoadScenario(const std::string& file, const std::vector<std::string>& overrides = {});
 
 /// Applies one "a.b.c=value" override to a YAML document. @throws config::ConfigError.
