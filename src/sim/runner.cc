@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <cctype>
 #include <set>
 #include <sstream>
 
@@ -106,6 +107,32 @@ std::vector<std::pair<std::string, double>> StandardMetrics(const Recording& rec
   return set.Metrics();
 }
 
+void RemoveRunFiles(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  std::vector<fs::path> doomed;
+  for (const char* name : kRunFiles) {
+    doomed.push_back(fs::path(dir) / name);
+    doomed.push_back(fs::path(dir) / (std::string(name) + ".partial"));
+  }
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    std::string ext = e.path().extension().string();
+    for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext == ".png") doomed.push_back(e.path());
+  }
+  if (ec) throw std::runtime_error(dir + ": cannot list the folder (" + ec.message() + ")");
+  for (const auto& p : doomed) {
+    // Only files: a folder of that name is not ours to remove (writing there then fails).
+    const fs::file_status st = fs::symlink_status(p, ec);
+    if (!fs::is_regular_file(st) && !fs::is_symlink(st)) continue;
+    if (!fs::remove(p, ec) && ec) {
+      throw std::runtime_error(p.string() + ": cannot remove the earlier run's file (" +
+                               ec.message() + ")");
+    }
+  }
+}
+
 RunResult RunScenario(const Scenario& sc, const std::string& out_root, const RunOptions& opt) {
   RunResult r;
   r.name = sc.name;
@@ -131,6 +158,7 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
     std::unique_ptr<CsvSink> csv;
     if (opt.write_files) {
       std::filesystem::create_directories(r.out_dir);
+      RemoveRunFiles(r.out_dir);
       if (sc.source.IsMap()) {  // a scenario built in code has no YAML to resolve
         WriteFileAtomically(r.out_dir + "/scenario.resolved.yaml", ResolvedScenarioYaml(sc));
       }
@@ -143,6 +171,18 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
       if (opt.progress && sim.steps_done() % every == 0) {
         opt.progress(static_cast<double>(sim.steps_done()) / sim.steps_total());
       }
+      if (opt.stop && sim.steps_done() % kStopCheckTicks == 0 &&
+          opt.stop->load(std::memory_order_relaxed)) {
+        r.interrupted = true;
+        break;
+      }
+    }
+    if (r.interrupted) {
+      // run.csv stays unfinished: the CsvSink's destructor removes run.csv.partial.
+      csv.reset();
+      r.steps = sim.steps_done();
+      r.wall_time_s = opt.wall_clock ? opt.wall_clock() - t0 : 0.0;
+      throw std::runtime_error("interrupted");
     }
     if (csv) csv->Close();
     r.wall_time_s = opt.wall_clock ? opt.wall_clock() - t0 : 0.0;
@@ -162,6 +202,7 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
     if (pacer) r.pacer_stats = pacer->Stats();
     r.passed = !health.faulted();
     r.expectations = checks.Results();
+    r.checked = !r.expectations.empty();
     for (const auto& x : r.expectations) r.passed = r.passed && x.passed;
     r.metrics = checks.Metrics();
     if (opt.write_files) span.WriteCsv(sc, r.out_dir + "/curve.csv");

@@ -51,6 +51,8 @@ std::string SummaryJson(const Scenario& sc, const RunResult& r, const Provenance
   j["wall_time_s"] = Number(r.wall_time_s);
   j["real_time_factor"] = Number(r.wall_time_s > 0 ? r.duration_s / r.wall_time_s : 0.0);
   j["passed"] = r.passed;
+  j["checked"] = r.checked;
+  j["interrupted"] = r.interrupted;
   j["feel_fault"] = r.feel_fault;
   if (!r.error.empty()) j["error"] = r.error;
   if (!r.fault.empty()) j["fault"] = r.fault;

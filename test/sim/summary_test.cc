@@ -4,6 +4,7 @@
 
 #include <sys/stat.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -274,6 +275,82 @@ TEST(RunScenario, ProvenanceFromTheOptionsReachesTheFile) {
   const json j = json::parse(ReadFile(dir + "/prov/summary.json"));
   EXPECT_EQ(j.at("provenance").at("host"), "rig-7");
   EXPECT_EQ(j.at("provenance").at("command_line"), MakeProvenance().command_line);
+}
+
+// Issue 10: a run stopped by the caller's flag ends as "interrupted", never as complete.
+TEST(RunScenario, AStopFlagEndsTheRunAsInterruptedWithoutRunCsv) {
+  const std::string dir = steerfeel::testing::TestTempDir();
+  Scenario sc;
+  sc.name = "stopped";
+  sc.duration_s = 5.0;
+  sc.expect.push_back(Expectation{});  // would pass trivially if it were checked
+  std::atomic<bool> stop{true};
+  RunOptions opt;
+  opt.stop = &stop;
+  const RunResult r = RunScenario(sc, dir, opt);
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_FALSE(r.passed);
+  EXPECT_EQ(r.error, "interrupted");
+  EXPECT_LE(r.steps, kStopCheckTicks);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/stopped/run.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/stopped/run.csv.partial"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/stopped/curve.csv"));
+  const json j = json::parse(ReadFile(dir + "/stopped/summary.json"));
+  EXPECT_EQ(j.at("interrupted"), true);
+  EXPECT_EQ(j.at("passed"), false);
+  EXPECT_EQ(j.at("error"), "interrupted");
+  // A flag that stays down changes nothing.
+  stop = false;
+  sc.duration_s = 0.01;
+  sc.expect.clear();
+  const RunResult ok = RunScenario(sc, dir, opt);
+  EXPECT_FALSE(ok.interrupted);
+  EXPECT_TRUE(ok.error.empty()) << ok.error;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/stopped/run.csv"));
+  EXPECT_EQ(json::parse(ReadFile(dir + "/stopped/summary.json")).at("interrupted"), false);
+}
+
+TEST(RunScenario, ARunWithoutExpectationsIsNotChecked) {
+  const std::string dir = steerfeel::testing::TestTempDir();
+  Scenario sc;
+  sc.name = "nocheck";
+  sc.duration_s = 0.01;
+  const RunResult r = RunScenario(sc, dir, RunOptions{});
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_FALSE(r.checked);
+  EXPECT_EQ(json::parse(ReadFile(dir + "/nocheck/summary.json")).at("checked"), false);
+  sc.expect.push_back(Expectation{});
+  sc.expect.back().name = "final(wheel_angle_rad) < 10";
+  sc.expect.back().metric = "final(wheel_angle_rad)";
+  sc.expect.back().op = "<";
+  sc.expect.back().value = 10.0;
+  const RunResult c = RunScenario(sc, dir, RunOptions{});
+  EXPECT_TRUE(c.checked);
+  EXPECT_EQ(json::parse(ReadFile(dir + "/nocheck/summary.json")).at("checked"), true);
+}
+
+TEST(RunScenario, TheFilesOfAnEarlierRunAreRemovedOthersStay) {
+  const std::string dir = steerfeel::testing::TestTempDir();
+  const std::string run = dir + "/again";
+  std::filesystem::create_directories(run + "/sub.png");  // a folder: not ours
+  for (const char* f : {"time_series.png", "OLD.PNG", "curve.csv", "curve.csv.partial",
+                        "scenario.resolved.yaml", "notes.txt", "run.csv.bak"}) {
+    std::ofstream(run + "/" + f) << "stale";
+  }
+  Scenario sc;
+  sc.name = "again";
+  sc.duration_s = 1.0;
+  RunOptions opt;
+  std::atomic<bool> stop{true};
+  opt.stop = &stop;  // stopped at tick 256: only summary.json is written anew
+  RunScenario(sc, dir, opt);
+  for (const char* f : {"time_series.png", "OLD.PNG", "curve.csv", "curve.csv.partial",
+                        "scenario.resolved.yaml", "run.csv"}) {
+    EXPECT_FALSE(std::filesystem::exists(run + "/" + f)) << f;
+  }
+  EXPECT_TRUE(std::filesystem::is_directory(run + "/sub.png"));
+  EXPECT_EQ(ReadFile(run + "/notes.txt"), "stale");
+  EXPECT_EQ(ReadFile(run + "/run.csv.bak"), "stale");
 }
 
 }  // namespace

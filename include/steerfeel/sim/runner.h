@@ -6,6 +6,7 @@
 //                          expectation with value, limit and verdict, and the run's metrics
 // Plots are drawn afterwards by tools/report.py --plots (one Python process for a whole suite).
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -29,6 +30,12 @@ struct RunResult {
   std::vector<ExpectationResult> expectations;
   std::vector<std::pair<std::string, double>> metrics;
   std::string error;  // set when the run could not be done (then passed = false)
+  /// The stop flag was raised before the end: error "interrupted", passed = false, no run.csv
+  /// or curve.csv (run.csv.partial is removed).
+  bool interrupted = false;
+  /// The run had at least one expectation. A run without any is "ran, nothing checked"
+  /// (NOCHECK), not a pass; `passed` then only says that no fault or error happened.
+  bool checked = false;
   /// Ticks each health bit (health.h) was raised, in kHealthBits order.
   std::vector<std::pair<std::string, long long>> health_counts;
   /// Set when a fault was raised (then passed = false): when, and which bits.
@@ -47,7 +54,21 @@ struct RunOptions {
   Provenance provenance;
   /// Makes the pacer for a run with this controller period; unset: as fast as possible.
   std::function<std::unique_ptr<Pacer>(double controller_period_s)> make_pacer;
+  /// Checked every kStopCheckTicks ticks; when it reads true the run ends as interrupted.
+  /// Set by the caller (e.g. the app's signal handler); the library installs no handler.
+  const std::atomic<bool>* stop = nullptr;
 };
+
+inline constexpr long long kStopCheckTicks = 256;
+
+/// The files a run writes in its folder (and the report's *.png): removed before a run rewrites
+/// the folder, so nothing of an earlier run is left to look like this one's. Other files stay.
+inline constexpr const char* kRunFiles[] = {"run.csv", "curve.csv", "summary.json",
+                                            "scenario.resolved.yaml"};
+
+/// Removes kRunFiles (and their *.partial) and every *.png from `dir`; other files and
+/// folders stay. @throws std::runtime_error naming the file that could not be removed.
+void RemoveRunFiles(const std::string& dir);
 
 /// Runs `sc`, checks its expectations, and (if write_files) writes OUT/NAME/...
 /// Never throws for a failing run: errors are returned in RunResult::error.

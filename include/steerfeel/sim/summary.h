@@ -2,6 +2,7 @@
 // summary.json: one run's result as JSON, the format tools/report.py reads.
 //
 //   scenario, description, file, duration_s, steps, wall_time_s, real_time_factor, passed,
+//   checked (false: no expectation, "ran, nothing checked"), interrupted (stopped by a signal),
 //   feel_fault, error (only when the run failed to run), features,
 //   expectations [{name, metric, op, limit, value, passed, from_s?, to_s?, why?, error?}],
 //   metrics {expression: value}, notes,
