@@ -13,14 +13,20 @@
 //   app.cli().add_option("--bar", bar, "what bar means")->required();
 //   if (auto rc = app.Parse(argc, argv)) return *rc;
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <ctime>
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -75,6 +81,38 @@ inline std::string HostName() {
   char buf[256] = {};
   if (gethostname(buf, sizeof buf - 1) != 0) return "";
   return buf;
+}
+
+/// Runs argv[0] (a path, not looked up in PATH) with exactly these arguments, WITHOUT a shell
+/// (posix_spawn), so no character of an argument is interpreted; waits for it. Its stdout goes
+/// to /dev/null when quiet_stdout. Returns its exit status, or -1 (and `why`) when it could not
+/// be started or was killed by a signal.
+inline int RunProgram(const std::vector<std::string>& args, bool quiet_stdout, std::string* why) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (quiet_stdout) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  }
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), ::environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) {
+    if (why) *why = "cannot start " + args[0] + " (" + std::strerror(rc) + ")";
+    return -1;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      if (why) *why = "cannot wait for " + args[0] + " (" + std::strerror(errno) + ")";
+      return -1;
+    }
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (why) *why = args[0] + " was killed by signal " + std::to_string(WTERMSIG(status));
+  return -1;
 }
 
 class App {

@@ -137,12 +137,16 @@ int main(int argc, char** argv) {
         return apps::kExitFailed;
       }
     }
-    const std::string cmd = "\"" + Python() + "\" \"" + ToolsDir() + "/plot_curve.py\" \"" + tmp +
-                            "\" -o \"" + plot + "\" --title \"Reference torque map (" + params.features.ToString() + ")\"";
-    const int rc = std::system(cmd.c_str());
+    // No shell: the paths reach the plotter as they are, whatever characters they hold.
+    const std::vector<std::string> cmd = {
+        Python(), ToolsDir() + "/plot_curve.py", tmp, "-o", plot,
+        "--title", "Reference torque map (" + params.features.ToString() + ")"};
+    std::string why;
+    const int rc = apps::RunProgram(cmd, /*quiet_stdout=*/false, &why);
     std::filesystem::remove(tmp);
     if (rc != 0) {
-      app.Error("plotting failed (" + cmd + ")");
+      app.Error("plotting failed (" + (why.empty() ? cmd[1] + " exited with " + std::to_string(rc)
+                                                   : why) + ")");
       return apps::kExitFailed;
     }
   }

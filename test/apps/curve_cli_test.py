@@ -64,8 +64,8 @@ def static_profile(x, v_kmh):
     return s * (ye + (ym - ye) * ((u - 9.0) / 0.5) ** 2)
 
 
-def run(*args, check=True):
-    r = subprocess.run([EXE, *args], capture_output=True, text=True)
+def run(*args, check=True, cwd=None):
+    r = subprocess.run([EXE, *args], capture_output=True, text=True, cwd=cwd)
     if check and r.returncode != 0:
         raise AssertionError(f"exit {r.returncode}: {r.stderr}")
     return r
@@ -118,6 +118,13 @@ class CurveTool(common_cli.CommonCli, unittest.TestCase):
             run("--speeds-kmh", "10,30,60", "--angles-rad", "-10:10:0.1", "--plot", png)
             with open(png, "rb") as f:
                 self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+    def test_plot_path_reaches_no_shell(self):
+        # Issue 10: the plot is drawn without a shell, so $(...) in the path runs nothing.
+        with tempfile.TemporaryDirectory() as d:
+            png = os.path.join(d, 'map$(touch PWNED)`touch PWNED2`".png')
+            run("--speeds-kmh", "30", "--angles-rad", "-1:1:0.1", "--plot", png, cwd=d)
+            self.assertEqual(sorted(os.listdir(d)), [os.path.basename(png)])
 
     def test_errors(self):
         r = run("--speeds-kmh", "30", "--angles-rad", "1:0:0.1", check=False)
