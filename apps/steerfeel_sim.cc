@@ -2,8 +2,17 @@
 // OUT/NAME/{run.csv,curve.csv,summary.json,*.png} and OUT/index.html.
 //
 //   steerfeel-sim FILE_OR_DIR... -o OUT [--set key=value]... [--jobs N] [--no-plots] [--realtime]
+//
+// OUT belongs to one invocation at a time (flock on OUT/.steerfeel.lock); OUT/runs.json lists
+// the run folders of the last invocation; a run's folder is cleared of steerfeel's files before
+// it is rewritten; SIGINT/SIGTERM stop the runs cleanly (exit 130/143, runs "interrupted").
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
+#include <csignal>
+#include <cerrno>
+#include <cstring>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -36,6 +45,105 @@ double WallSeconds() {
 using steerfeel::apps::Python;
 using steerfeel::apps::ToolsDir;
 
+// Raised by SIGINT/SIGTERM; the runner reads it (lock-free, so async-signal-safe to store).
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;  // the first stopping signal
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void OnStopSignal(int sig) {
+  if (g_signal == 0) g_signal = sig;
+  g_stop.store(true);
+}
+
+void InstallStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+// PASS / FAIL / ERROR, or NOCHECK: it ran without fault but had no expectation to check.
+const char* Verdict(const steerfeel::sim::RunResult& r) {
+  if (!r.error.empty()) return "ERROR";
+  if (!r.passed) return "FAIL";
+  return r.checked ? "PASS" : "NOCHECK";
+}
+
+std::string Lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Files steerfeel-sim keeps in OUT itself; no run may be named like them.
+constexpr const char* kOutFiles[] = {"index.html", "runs.json", ".steerfeel.lock"};
+
+// Creates and removes a probe file in `dir`: "" if that worked, else why not.
+std::string ProbeWritable(const std::string& dir) {
+  const std::string probe = dir + "/.steerfeel-probe-" + std::to_string(getpid());
+  const int fd = open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) return std::strerror(errno);
+  const bool wrote = write(fd, "x", 1) == 1;
+  const int we = errno;
+  const bool closed = close(fd) == 0;
+  const int ce = errno;
+  if (unlink(probe.c_str()) != 0) return std::string("cannot remove ") + probe + " (" + std::strerror(errno) + ")";
+  if (!wrote) return std::strerror(we);
+  if (!closed) return std::strerror(ce);
+  return "";
+}
+
+// Takes the lock on OUT (kept until the process ends). "" when taken, else the message.
+std::string LockOut(const std::string& out, const std::string& command_line,
+                    const std::string& date) {
+  const std::string path = out + "/.steerfeel.lock";
+  const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return path + ": cannot open the lock file (" + std::strerror(errno) + ")";
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    std::string other;
+    char buf[4096];
+    const ssize_t n = pread(fd, buf, sizeof buf - 1, 0);
+    if (n > 0) other.assign(buf, static_cast<std::size_t>(n));
+    while (!other.empty() && (other.back() == '\n' || other.back() == '\r')) other.pop_back();
+    close(fd);
+    if (e == EWOULDBLOCK) {
+      return "-o " + out + ": the output folder is in use by another steerfeel-sim (" +
+             (other.empty() ? std::string("unknown") : other) + "); wait for it or use another -o";
+    }
+    return path + ": cannot lock (" + std::strerror(e) + ")";
+  }
+  const std::string who = "pid " + std::to_string(getpid()) + ", started " + date + ": " +
+                          command_line + "\n";
+  if (ftruncate(fd, 0) != 0 || pwrite(fd, who.data(), who.size(), 0) != static_cast<ssize_t>(who.size())) {
+    return path + ": cannot write the lock file (" + std::strerror(errno) + ")";
+  }
+  return "";  // fd stays open: the lock holds until exit
+}
+
+// Writes OUT/runs.json (temporary name + rename): the run folders of this invocation.
+std::string WriteRunsJson(const std::string& out, const std::vector<std::string>& names) {
+  std::string text = "{\"runs\": [";
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    text += (i ? ", \"" : "\"") + names[i] + "\"";  // names are [A-Za-z0-9_.-] only
+  }
+  text += "]}\n";
+  const std::string path = out + "/runs.json", tmp = path + ".partial";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) return tmp + ": cannot create (" + std::strerror(errno) + ")";
+  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !wrote) {
+    std::remove(tmp.c_str());
+    return path + ": write failed";
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::remove(tmp.c_str());
+    return path + ": cannot rename into place (" + std::strerror(e) + ")";
+  }
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -63,8 +171,10 @@ int main(int argc, char** argv) {
   cli.add_flag("--realtime", realtime,
                "pace each run in real time (clock_nanosleep to absolute deadlines, one per\n"
                "controller period); overruns are faults; summary.json gets the period error");
-  cli.footer("Exit status: 0 all expectations hold, 1 an expectation failed or a run failed,\n"
-             "2 bad usage or a bad scenario file.");
+  cli.footer("Exit status: 0 every run passed or ran without expectations (NOCHECK), 1 an\n"
+             "expectation, a run or the report failed, 2 bad usage, a bad scenario file or an\n"
+             "output folder that cannot be written or is in use, 130/143 stopped by\n"
+             "SIGINT/SIGTERM (the runs say \"interrupted\").");
   if (auto rc = app.Parse(argc, argv)) return *rc;
   const bool plots = !no_plots;
 
@@ -95,10 +205,22 @@ int main(int argc, char** argv) {
     }
   }
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (scenarios[i].name == scenarios[j].name) {
+    for (const char* reserved : kOutFiles) {
+      if (Lower(scenarios[i].name) == reserved) {
         app.Error(scenarios[i].file + ": scenario name '" + scenarios[i].name +
-                  "' is also used by " + scenarios[j].file);
+                  "' is reserved (steerfeel-sim writes OUT/" + reserved + ")");
+        return apps::kExitUsage;
+      }
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      // Case-insensitive: on such a file system both would write the same folder.
+      if (Lower(scenarios[i].name) == Lower(scenarios[j].name)) {
+        app.Error(scenarios[i].file + ": scenario name '" + scenarios[i].name +
+                  "' is also used by " + scenarios[j].file + " ('" + scenarios[j].name + "')" +
+                  (scenarios[i].name == scenarios[j].name
+                       ? std::string()
+                       : "; names that differ only in case are the same folder on a "
+                         "case-insensitive file system"));
         return apps::kExitUsage;
       }
     }
@@ -113,11 +235,32 @@ int main(int argc, char** argv) {
     }
   }
 
+  if (const std::string why = ProbeWritable(out); !why.empty()) {
+    app.Error("-o " + out + ": cannot write in the output folder (" + why + ")");
+    return apps::kExitUsage;
+  }
+
   // Where the runs come from, written into every summary.json (the library reads no clock).
   sim::Provenance provenance;
   provenance.command_line = apps::CommandLine(argc, argv);
   provenance.date = apps::UtcNowIso8601();
   provenance.host = apps::HostName();
+
+  // OUT is this invocation's until it ends; runs.json says which folders are its runs.
+  if (const std::string why = LockOut(out, provenance.command_line, provenance.date);
+      !why.empty()) {
+    app.Error(why);
+    return apps::kExitUsage;
+  }
+  {
+    std::vector<std::string> names;
+    for (const auto& sc : scenarios) names.push_back(sc.name);
+    if (const std::string why = WriteRunsJson(out, names); !why.empty()) {
+      app.Error(why);
+      return apps::kExitFailed;
+    }
+  }
+  InstallStopHandlers();
 
   // Run, `jobs` at a time. Progress on a terminal; one line per finished run otherwise.
   const bool tty = isatty(STDERR_FILENO);
@@ -142,6 +285,7 @@ int main(int argc, char** argv) {
       sim::RunOptions opt;
       opt.wall_clock = WallSeconds;
       opt.provenance = provenance;
+      opt.stop = &g_stop;  // a run not yet started when it is raised stops at once
       if (realtime) {
         opt.make_pacer = [](double period_s) -> std::unique_ptr<sim::Pacer> {
           return std::make_unique<apps::RealTimePacer>(period_s);
@@ -157,8 +301,7 @@ int main(int argc, char** argv) {
       const auto& r = results[i];
       char buf[256];
       std::snprintf(buf, sizeof buf, "%-40s %s  (%.1f s simulated in %.2f s)", r.name.c_str(),
-                    r.error.empty() ? (r.passed ? "PASS" : "FAIL") : "ERROR", r.duration_s,
-                    r.wall_time_s);
+                    Verdict(r), r.duration_s, r.wall_time_s);
       show(buf);
     }
   };
@@ -170,8 +313,8 @@ int main(int argc, char** argv) {
   if (tty) std::fprintf(stderr, "\n");
 
   // The table.
-  int failed = 0;
-  std::printf("%-40s %-6s %10s %10s  %s\n", "scenario", "result", "sim [s]", "RTF", "failed");
+  int failed = 0, nocheck = 0;
+  std::printf("%-40s %-7s %10s %10s  %s\n", "scenario", "result", "sim [s]", "RTF", "failed");
   for (const auto& r : results) {
     std::string why;
     for (const auto& x : r.expectations) {
@@ -184,25 +327,41 @@ int main(int argc, char** argv) {
     }
     if (!r.error.empty()) why = r.error;
     if (!r.fault.empty()) why += (why.empty() ? "" : "; ") + r.fault;
-    if (!r.passed) ++failed;
-    std::printf("%-40s %-6s %10.1f %10.0f  %s\n", r.name.c_str(),
-                r.error.empty() ? (r.passed ? "PASS" : "FAIL") : "ERROR", r.duration_s,
+    if (!r.passed) {
+      ++failed;
+    } else if (!r.checked) {
+      ++nocheck;  // ran, nothing checked: neither a pass nor a failure
+    }
+    std::printf("%-40s %-7s %10.1f %10.0f  %s\n", r.name.c_str(), Verdict(r), r.duration_s,
                 r.wall_time_s > 0 ? r.duration_s / r.wall_time_s : 0.0, why.c_str());
   }
-  std::printf("%zu passed, %d failed\n", results.size() - failed, failed);
+  std::printf("%zu passed, %d failed", results.size() - failed - nocheck, failed);
+  if (nocheck) std::printf(", %d not checked (no expectations)", nocheck);
+  std::printf("\n");
   if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
     app.Error("cannot write the results table to standard output");
     return apps::kExitFailed;
   }
 
+  if (const int sig = g_signal) {
+    // An interrupted invocation draws no page: a page of an earlier one would look current.
+    std::error_code ec;
+    std::filesystem::remove(out + "/index.html", ec);
+    app.Error(std::string("interrupted by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") +
+              "; no report drawn");
+    return 128 + sig;
+  }
   if (plots) {
-    const std::string cmd = "\"" + Python() + "\" \"" + ToolsDir() + "/report.py\" \"" + out +
-                            "\" --plots > /dev/null";
-    if (std::system(cmd.c_str()) != 0) {
-      app.Error("the report failed (" + cmd + ")");
+    const std::vector<std::string> cmd = {Python(), ToolsDir() + "/report.py", out, "--plots"};
+    std::string why;
+    const int rc = apps::RunProgram(cmd, /*quiet_stdout=*/true, &why);
+    if (rc != 0) {
+      if (why.empty()) why = cmd[1] + " exited with " + std::to_string(rc);
+      app.Error("report failed (" + why + "); the table above stands");
       return apps::kExitFailed;
     }
     std::printf("report: %s/index.html\n", out.c_str());
   }
+  if (const int sig = g_signal) return 128 + sig;  // stopped while the report was drawn
   return failed ? apps::kExitFailed : apps::kExitOk;
 }

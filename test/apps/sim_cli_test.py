@@ -6,6 +6,7 @@ import datetime
 import json
 import os
 import shlex
+import signal
 import socket
 import subprocess
 import sys
@@ -39,8 +40,8 @@ def read_text(path):
         return f.read()
 
 
-def run(*args):
-    return subprocess.run([EXE, *args], capture_output=True, text=True)
+def run(*args, cwd=None):
+    return subprocess.run([EXE, *args], capture_output=True, text=True, cwd=cwd)
 
 
 class SimTool(common_cli.CommonCli, unittest.TestCase):
@@ -183,6 +184,152 @@ class SimTool(common_cli.CommonCli, unittest.TestCase):
             r = run(ok, "-o", self.d, "--jobs", jobs)
             self.assertEqual(r.returncode, 2, jobs)
             self.assertIn("--jobs", r.stderr)
+
+
+    # ---- issue 10: output that does not lie ----
+
+    def test_unsafe_names_are_refused_naming_file_line_and_name(self):
+        for bad in ("../x", "a/b", "/tmp/abs", "..", "a$(touch PWNED)"):
+            p = self.write("n.yaml", "duration_s: 0.1\nname: '%s'\n" % bad)
+            r = run(p, "-o", os.path.join(self.d, "out"), "--no-plots", cwd=self.d)
+            self.assertEqual(r.returncode, 2, bad)
+            self.assertIn("n.yaml:2", r.stderr)
+            self.assertIn(bad, r.stderr)
+            self.assertFalse(os.path.exists(os.path.join(self.d, "out")), bad)
+        self.assertFalse(os.path.exists(os.path.join(self.d, "x")))
+        self.assertFalse(os.path.exists(os.path.join(self.d, "PWNED")))
+
+    def test_names_differing_only_in_case_are_duplicates(self):
+        a = self.write("a.yaml", "duration_s: 0.1\nname: Run\n")
+        b = self.write("b.yaml", "duration_s: 0.1\nname: run\n")
+        r = run(a, b, "-o", os.path.join(self.d, "out"), "--no-plots")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("b.yaml", r.stderr)
+        self.assertIn("a.yaml", r.stderr)
+        self.assertIn("'run'", r.stderr)
+
+    def test_out_path_reaches_no_shell(self):
+        ok = self.write("ok.yaml", SCENARIO.format(name="ok", op="above"))
+        out = os.path.join(self.d, 'out$(touch PWNED)`touch PWNED2`"\'')
+        r = run(ok, "-o", out, cwd=self.d)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for f in ("PWNED", "PWNED2"):
+            self.assertFalse(os.path.exists(os.path.join(self.d, f)), f)
+        for f in ("index.html", "ok/summary.json", "ok/time_series.png"):
+            self.assertTrue(os.path.exists(os.path.join(out, f)), f)
+
+    def test_unwritable_out_is_refused_before_any_run(self):
+        ok = self.write("ok.yaml", SCENARIO.format(name="ok", op="above"))
+        # /proc/self is a folder nobody, root included, can create a file in.
+        r = run(ok, "-o", "/proc/self", "--no-plots")
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertIn("/proc/self", r.stderr)
+        self.assertIn("cannot write", r.stderr)
+        self.assertNotIn("passed", r.stdout)  # no run, no table
+        if os.geteuid() != 0:
+            ro = os.path.join(self.d, "ro")
+            os.mkdir(ro, 0o555)
+            r = run(ok, "-o", ro, "--no-plots")
+            self.assertEqual(r.returncode, 2)
+            self.assertIn(ro, r.stderr)
+
+    def long_run(self, sig, code):
+        sc = self.write("long.yaml", "name: long\nduration_s: 600\nvehicle: {speed_kmh: 30}\n"
+                                     "driver: [{type: hold, angle_rad: 0.2, duration_s: 1}]\n"
+                                     "expect: [{metric: \"max(wheel_angle_rad)\", above: -1}]\n")
+        out = os.path.join(self.d, "out")
+        p = subprocess.Popen([EXE, sc, "-o", out], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+        time.sleep(1.0)
+        p.send_signal(sig)
+        stdout, stderr = p.communicate(timeout=60)
+        self.assertEqual(p.returncode, code, stdout + stderr)
+        self.assertRegex(stdout, r"long\s+ERROR.*interrupted")
+        self.assertFalse(os.path.exists(os.path.join(out, "long", "run.csv")))
+        self.assertFalse(os.path.exists(os.path.join(out, "long", "run.csv.partial")))
+        s = load_json(os.path.join(out, "long", "summary.json"))
+        self.assertIs(s["passed"], False)
+        self.assertIs(s["interrupted"], True)
+        self.assertEqual(s["error"], "interrupted")
+        self.assertLess(s["steps"], 600000)
+        # No page that shows it as passed.
+        if os.path.exists(os.path.join(out, "index.html")):
+            self.assertNotIn("PASS", read_text(os.path.join(out, "index.html")))
+
+    def test_sigint_stops_cleanly_with_130(self):
+        self.long_run(signal.SIGINT, 130)
+
+    def test_sigterm_stops_cleanly_with_143(self):
+        self.long_run(signal.SIGTERM, 143)
+
+    def test_a_second_invocation_on_the_same_out_is_refused(self):
+        sc = self.write("long.yaml", "name: long\nduration_s: 600\nvehicle: {speed_kmh: 30}\n"
+                                     "driver: [{type: hold, angle_rad: 0.2, duration_s: 1}]\n")
+        ok = self.write("ok.yaml", SCENARIO.format(name="ok", op="above"))
+        out = os.path.join(self.d, "out")
+        p = subprocess.Popen([EXE, sc, "-o", out, "--no-plots"], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+        try:
+            deadline = time.monotonic() + 10
+            while not os.path.exists(os.path.join(out, "long")) and time.monotonic() < deadline:
+                time.sleep(0.05)
+            r = run(ok, "-o", out, "--no-plots")
+            self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+            self.assertIn(out, r.stderr)
+            self.assertIn("in use", r.stderr)
+            self.assertIn(str(p.pid), r.stderr)  # names the other invocation
+            self.assertFalse(os.path.exists(os.path.join(out, "ok")))
+        finally:
+            p.send_signal(signal.SIGINT)
+            p.communicate(timeout=60)
+
+    def test_out_shows_only_this_invocations_runs_and_fresh_plots(self):
+        a = self.write("a.yaml", SCENARIO.format(name="A", op="above"))
+        b = self.write("b.yaml", SCENARIO.format(name="B", op="above"))
+        out = os.path.join(self.d, "out")
+        r = run(a, b, "-o", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(load_json(os.path.join(out, "runs.json"))["runs"], ["A", "B"])
+        stale = os.path.join(out, "A", "time_series.png")
+        with open(stale, "wb") as f:
+            f.write(b"stale")
+        mine = os.path.join(out, "A", "notes.txt")  # not steerfeel's: left alone
+        with open(mine, "w") as f:
+            f.write("mine")
+        r = run(a, "-o", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(load_json(os.path.join(out, "runs.json"))["runs"], ["A"])
+        html = read_text(os.path.join(out, "index.html"))
+        self.assertIn("A/summary.json", html)
+        self.assertNotIn("B/summary.json", html)
+        self.assertIn("1 runs: 1 passed", html)
+        with open(stale, "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")  # redrawn, not kept
+        self.assertEqual(read_text(mine), "mine")
+        self.assertTrue(os.path.exists(os.path.join(out, "B", "summary.json")))  # not ours now
+
+    def test_a_run_without_expectations_is_not_a_pass(self):
+        none = self.write("none.yaml", "name: none\nduration_s: 0.2\nvehicle: {speed_kmh: 30}\n")
+        ok = self.write("ok.yaml", SCENARIO.format(name="ok", op="above"))
+        out = os.path.join(self.d, "out")
+        r = run(none, ok, "-o", out, "--no-plots")
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertRegex(r.stdout, r"none\s+NOCHECK")
+        self.assertRegex(r.stdout, r"ok\s+PASS")
+        self.assertIn("1 passed, 0 failed, 1 not checked", r.stdout)
+        s = load_json(os.path.join(out, "none", "summary.json"))
+        self.assertIs(s["checked"], False)
+        self.assertIs(load_json(os.path.join(out, "ok", "summary.json"))["checked"], True)
+
+    def test_a_failed_report_is_a_report_failure_not_a_failed_expectation(self):
+        ok = self.write("ok.yaml", SCENARIO.format(name="ok", op="above"))
+        out = os.path.join(self.d, "out")
+        os.makedirs(os.path.join(out, "index.html", "x"))  # the page cannot be written
+        r = run(ok, "-o", out)
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn("1 passed, 0 failed", r.stdout)
+        self.assertIn("report failed", r.stderr)
+        self.assertRegex(r.stdout, r"ok\s+PASS")
 
 
 if __name__ == "__main__":
