@@ -208,6 +208,14 @@ class SimTool(common_cli.CommonCli, unittest.TestCase):
         self.assertIn("a.yaml", r.stderr)
         self.assertIn("'run'", r.stderr)
 
+    def test_names_of_out_files_are_reserved(self):
+        for name in ("index.html", "runs.json", "Runs.JSON", ".steerfeel.lock"):
+            p = self.write("r.yaml", "duration_s: 0.1\nname: '%s'\n" % name)
+            r = run(p, "-o", os.path.join(self.d, "out"), "--no-plots")
+            self.assertEqual(r.returncode, 2, name)
+            self.assertIn("r.yaml", r.stderr)
+            self.assertIn("reserved", r.stderr)
+
     def test_out_path_reaches_no_shell(self):
         ok = self.write("ok.yaml", SCENARIO.format(name="ok", op="above"))
         out = os.path.join(self.d, 'out$(touch PWNED)`touch PWNED2`"\'')
