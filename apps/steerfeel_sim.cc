@@ -355,6 +355,17 @@ int main(int argc, char** argv) {
     const std::vector<std::string> cmd = {Python(), ToolsDir() + "/report.py", out, "--plots"};
     std::string why;
     const int rc = apps::RunProgram(cmd, /*quiet_stdout=*/true, &why);
+    if (const int sig = g_signal) {
+      // Stopped while the report was drawn (Ctrl-C reaches report.py too): an interruption,
+      // not a failed report; a page not drawn to the end may be an earlier invocation's.
+      if (rc != 0) {
+        std::error_code ec;
+        std::filesystem::remove(out + "/index.html", ec);
+      }
+      app.Error(std::string("interrupted by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") +
+                (rc == 0 ? " after the report was drawn" : " while the report was drawn"));
+      return 128 + sig;
+    }
     if (rc != 0) {
       if (why.empty()) why = cmd[1] + " exited with " + std::to_string(rc);
       app.Error("report failed (" + why + "); the table above stands");
@@ -362,6 +373,5 @@ int main(int argc, char** argv) {
     }
     std::printf("report: %s/index.html\n", out.c_str());
   }
-  if (const int sig = g_signal) return 128 + sig;  // stopped while the report was drawn
   return failed ? apps::kExitFailed : apps::kExitOk;
 }

@@ -270,6 +270,26 @@ class SimTool(common_cli.CommonCli, unittest.TestCase):
     def test_sigterm_stops_cleanly_with_143(self):
         self.long_run(signal.SIGTERM, 143)
 
+    def test_ctrl_c_while_the_report_is_drawn_is_an_interruption(self):
+        # Ctrl-C on a terminal signals the whole process group: steerfeel-sim and report.py.
+        sc = self.write("mid.yaml", "name: mid\nduration_s: 60\nvehicle: {speed_kmh: 30}\n"
+                                    "driver: [{type: hold, angle_rad: 0.2, duration_s: 1}]\n"
+                                    "expect: [{metric: \"max(wheel_angle_rad)\", above: -1}]\n")
+        out = os.path.join(self.d, "out")
+        p = subprocess.Popen([EXE, sc, "-o", out], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, start_new_session=True)
+        lines = []
+        for line in p.stdout:  # the table is flushed before the report starts
+            lines.append(line)
+            if " passed, " in line:
+                break
+        time.sleep(0.3)
+        os.killpg(p.pid, signal.SIGINT)
+        rest, stderr = p.communicate(timeout=60)
+        self.assertEqual(p.returncode, 130, "".join(lines) + rest + stderr)
+        self.assertNotIn("report failed", stderr)
+        self.assertIn("interrupted", stderr)
+
     def test_a_second_invocation_on_the_same_out_is_refused(self):
         sc = self.write("long.yaml", "name: long\nduration_s: 600\nvehicle: {speed_kmh: 30}\n"
                                      "driver: [{type: hold, angle_rad: 0.2, duration_s: 1}]\n")
