@@ -6,7 +6,9 @@
 //     (shell-quoted), the UTC date and the host name.
 //
 // Exit status of every app: kExitOk 0 success, kExitFailed 1 a run or an expectation failed,
-// kExitUsage 2 bad usage (a bad option or value; for steerfeel-sim also a bad scenario file).
+// kExitUsage 2 bad usage (a bad option or value; for steerfeel-sim also a bad scenario file or an
+// output folder that cannot be written or is in use); steerfeel-sim also exits 128 + signal
+// (130 SIGINT, 143 SIGTERM) when it was stopped.
 //
 // A new app:
 //   steerfeel::apps::App app("steerfeel-foo", "What it does.");
