@@ -285,7 +285,7 @@ int main(int argc, char** argv) {
       sim::RunOptions opt;
       opt.wall_clock = WallSeconds;
       opt.provenance = provenance;
-      opt.stop = &g_stop;  // a run not yet started when it is raised stops at once
+      opt.stop = &g_stop;  // a run that starts after it was raised does not run at all
       if (realtime) {
         opt.make_pacer = [](double period_s) -> std::unique_ptr<sim::Pacer> {
           return std::make_unique<apps::RealTimePacer>(period_s);

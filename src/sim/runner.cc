@@ -167,14 +167,15 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
     }
     const std::int64_t every = std::max<std::int64_t>(1, sim.steps_total() / 100);
     while (!sim.Done()) {
-      sim.Step();
-      if (opt.progress && sim.steps_done() % every == 0) {
-        opt.progress(static_cast<double>(sim.steps_done()) / sim.steps_total());
-      }
+      // Checked before the first tick too: a run started after the flag went up does not run.
       if (opt.stop && sim.steps_done() % kStopCheckTicks == 0 &&
           opt.stop->load(std::memory_order_relaxed)) {
         r.interrupted = true;
         break;
+      }
+      sim.Step();
+      if (opt.progress && sim.steps_done() % every == 0) {
+        opt.progress(static_cast<double>(sim.steps_done()) / sim.steps_total());
       }
     }
     if (r.interrupted) {

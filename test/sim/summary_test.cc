@@ -310,6 +310,20 @@ TEST(RunScenario, AStopFlagEndsTheRunAsInterruptedWithoutRunCsv) {
   EXPECT_EQ(json::parse(ReadFile(dir + "/stopped/summary.json")).at("interrupted"), false);
 }
 
+TEST(RunScenario, ARunStartedAfterTheStopFlagDoesNotRunEvenIfShort) {
+  const std::string dir = steerfeel::testing::TestTempDir();
+  Scenario sc;
+  sc.name = "short";
+  sc.duration_s = 0.1;  // fewer ticks than kStopCheckTicks
+  std::atomic<bool> stop{true};
+  RunOptions opt;
+  opt.stop = &stop;
+  const RunResult r = RunScenario(sc, dir, opt);
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_EQ(r.steps, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/short/run.csv"));
+}
+
 TEST(RunScenario, ARunWithoutExpectationsIsNotChecked) {
   const std::string dir = steerfeel::testing::TestTempDir();
   Scenario sc;

@@ -54,7 +54,8 @@ struct RunOptions {
   Provenance provenance;
   /// Makes the pacer for a run with this controller period; unset: as fast as possible.
   std::function<std::unique_ptr<Pacer>(double controller_period_s)> make_pacer;
-  /// Checked every kStopCheckTicks ticks; when it reads true the run ends as interrupted.
+  /// Checked before the first tick and every kStopCheckTicks ticks; when it reads true the run
+  /// ends as interrupted.
   /// Set by the caller (e.g. the app's signal handler); the library installs no handler.
   const std::atomic<bool>* stop = nullptr;
 };
