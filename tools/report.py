@@ -151,6 +151,23 @@ def sections_of(summary):
     return out
 
 
+def run_errors(summary):
+    """Why the run itself failed, from its summary: its error (interrupted said plainly) and
+    its first fault."""
+    out = []
+    err = summary.get("error")
+    if err:
+        text = f"run error: {err}"
+        if summary.get("interrupted") is True:
+            text += " (stopped before its end; its results are partial)"
+        out.append(text)
+    elif summary.get("interrupted") is True:
+        out.append("run error: interrupted (stopped before its end; its results are partial)")
+    if summary.get("fault"):
+        out.append(str(summary["fault"]))
+    return out
+
+
 def page_view(out_dir, run):
     """What the template shows of one run (everything it needs, so the template has no
     file-system logic)."""
@@ -162,7 +179,7 @@ def page_view(out_dir, run):
                        for n in ("summary.json", "run.csv", "curve.csv")
                        if os.path.exists(os.path.join(d, n))],
                 metrics=metrics if isinstance(metrics, dict) else {},
-                sections=sections_of(s),
+                sections=sections_of(s), run_errors=run_errors(s),
                 images=[(n, href(out_dir, os.path.join(d, n))) for n in pngs_of(d)],
                 plot_error=run.get("plot_error"), plot_notes=run.get("plot_notes", []))
 

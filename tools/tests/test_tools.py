@@ -784,6 +784,22 @@ class ReportTest(TempDirTest):
         self.assertIn("NOCHECK", page)
         self.assertNotIn('class="PASS"', page)
 
+    def test_why_a_run_failed_is_on_the_page(self):
+        for name, extra in (("stopped", {"error": "interrupted", "interrupted": True}),
+                            ("faulted", {"fault": "fault at t = 1.5 s: pacer_overrun"})):
+            d = os.path.join(self.tmp, name)
+            os.makedirs(d)
+            s = summary(name, False, [])
+            s.update(extra)
+            with open(os.path.join(d, "summary.json"), "w") as f:
+                json.dump(s, f)
+        r = run_tool("report.py", self.tmp)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        page = self.read_page()
+        self.assertIn("run error: interrupted (stopped before its end; its results are partial)",
+                      page)
+        self.assertIn("fault at t = 1.5 s: pacer_overrun", page)
+
     def test_no_runs_is_an_error(self):
         r = run_tool("report.py", self.tmp)
         self.assertNotEqual(r.returncode, 0)
