@@ -107,6 +107,13 @@ std::vector<std::pair<std::string, double>> StandardMetrics(const Recording& rec
   return set.Metrics();
 }
 
+// A run's folder must be a real folder under OUT: a symbolic link would take the run's files
+// (and RemoveRunFiles) out of OUT.
+bool IsLinkedFolder(const std::string& dir) {
+  std::error_code ec;
+  return std::filesystem::is_symlink(std::filesystem::symlink_status(dir, ec));
+}
+
 void RemoveRunFiles(const std::string& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -157,6 +164,10 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
     sim.AddSink(&span);
     std::unique_ptr<CsvSink> csv;
     if (opt.write_files) {
+      if (IsLinkedFolder(r.out_dir)) {
+        throw std::runtime_error(r.out_dir + ": is a symbolic link; a run's folder must be a "
+                                 "folder under OUT (remove the link)");
+      }
       std::filesystem::create_directories(r.out_dir);
       RemoveRunFiles(r.out_dir);
       if (sc.source.IsMap()) {  // a scenario built in code has no YAML to resolve
@@ -211,7 +222,7 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
     r.error = e.what();
     r.passed = false;
   }
-  if (opt.write_files) {
+  if (opt.write_files && !IsLinkedFolder(r.out_dir)) {
     try {
       std::filesystem::create_directories(r.out_dir);
       WriteSummaryJson(r.out_dir + "/summary.json", sc, r, opt.provenance);

@@ -324,6 +324,26 @@ TEST(RunScenario, ARunStartedAfterTheStopFlagDoesNotRunEvenIfShort) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/short/run.csv"));
 }
 
+TEST(RunScenario, ARunFolderThatIsASymlinkIsRefusedNotFollowed) {
+  const std::string dir = steerfeel::testing::TestTempDir();
+  const std::string elsewhere = dir + "/elsewhere";
+  std::filesystem::remove_all(elsewhere);
+  std::filesystem::remove_all(dir + "/out");
+  std::filesystem::create_directories(elsewhere);
+  std::ofstream(elsewhere + "/keep.png") << "not steerfeel's";
+  std::filesystem::create_directories(dir + "/out");
+  std::filesystem::create_directory_symlink(elsewhere, dir + "/out/linked");
+  Scenario sc;
+  sc.name = "linked";
+  sc.duration_s = 0.01;
+  const RunResult r = RunScenario(sc, dir + "/out", RunOptions{});
+  EXPECT_FALSE(r.passed);
+  EXPECT_NE(r.error.find(dir + "/out/linked: is a symbolic link"), std::string::npos) << r.error;
+  EXPECT_EQ(ReadFile(elsewhere + "/keep.png"), "not steerfeel's");
+  EXPECT_FALSE(std::filesystem::exists(elsewhere + "/run.csv"));
+  EXPECT_FALSE(std::filesystem::exists(elsewhere + "/summary.json"));
+}
+
 TEST(RunScenario, ARunWithoutExpectationsIsNotChecked) {
   const std::string dir = steerfeel::testing::TestTempDir();
   Scenario sc;
