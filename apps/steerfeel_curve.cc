@@ -2,21 +2,38 @@
 //
 //   steerfeel-curve [--params FILE] [--features LIST] --speeds-kmh 30,60
 //                   --angles-rad START:STOP:STEP [--rate-rads R] [--plot FILE.png]
+//
+// The CSV is streamed to stdout row by row as it is computed (memory does not grow with the
+// number of rows); every write is checked. With --plot the columns the plot draws also go to
+// a file in a private temporary folder (mkdtemp) that tools/plot_curve.py reads; only that
+// folder is removed afterwards. Python is started with an argument vector (posix_spawnp).
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
 #include <cctype>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <sstream>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <system_error>
 #include <vector>
 
 #include "app_common.h"
 #include "tool_paths.h"
 #include "steerfeel/config/feel_yaml.h"
 #include "steerfeel/feel/curve.h"
+
+extern char** environ;
 
 namespace {
 
@@ -107,6 +124,93 @@ Range ParseRange(const std::string& s, std::size_t n_speeds) {
   return {start, step, static_cast<long>(n) + 1};
 }
 
+/// A file (stdout or the plot's data) written through stdio with every write checked.
+struct Sink {
+  std::FILE* f = nullptr;
+  int error = 0;  // errno of the first failed write
+  bool Write(std::string_view s) {
+    if (error) return false;
+    errno = 0;
+    if (std::fwrite(s.data(), 1, s.size(), f) != s.size()) error = errno ? errno : EIO;
+    return !error;
+  }
+  bool Flush() {
+    errno = 0;
+    if (!error && std::fflush(f) != 0) error = errno ? errno : EIO;
+    return !error;
+  }
+};
+
+/// A private temporary folder (mkdtemp under $TMPDIR or /tmp), removed with what is in it.
+class TempDir {
+ public:
+  TempDir() {
+    std::error_code ec;
+    std::filesystem::path base = std::filesystem::temp_directory_path(ec);
+    if (ec) base = "/tmp";
+    std::string tmpl = (base / "steerfeel-curve.XXXXXX").string();
+    if (::mkdtemp(tmpl.data()) != nullptr) path_ = tmpl;
+    else error_ = errno;
+  }
+  ~TempDir() {
+    if (!path_.empty()) {
+      std::error_code ec;
+      std::filesystem::remove_all(path_, ec);
+    }
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  int error() const { return error_; }
+
+ private:
+  std::string path_;
+  int error_ = 0;
+};
+
+/// Runs argv (PATH searched for argv[0]) with stdout on /dev/null and waits. "" when it
+/// exited 0, else why it failed.
+std::string RunQuiet(const std::vector<std::string>& argv) {
+  std::vector<char*> c;
+  for (const auto& a : argv) c.push_back(const_cast<char*>(a.c_str()));
+  c.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  // plot_curve.py prints the PNG's name: keep it out of the CSV on our stdout.
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t def;  // the child gets the default SIGPIPE back (we ignore it)
+  sigemptyset(&def);
+  sigaddset(&def, SIGPIPE);
+  posix_spawnattr_setsigdefault(&attr, &def);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, c[0], &fa, &attr, c.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) return "cannot start " + argv[0] + ": " + std::strerror(rc);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return std::string("waitpid: ") + std::strerror(errno);
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
+  if (WIFEXITED(status)) {
+    return argv[0] + " exited with status " + std::to_string(WEXITSTATUS(status));
+  }
+  if (WIFSIGNALED(status)) {
+    return argv[0] + " was killed by signal " + std::to_string(WTERMSIG(status));
+  }
+  return argv[0] + " ended abnormally";
+}
+
+/// "%.9g" of v appended to out (std::to_chars general with precision 9 is printf's %.9g).
+void AppendNum(std::string& out, double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 9);
+  out.append(buf, r.ptr);
+}
+
 using steerfeel::apps::Python;
 using steerfeel::apps::ToolsDir;
 
@@ -131,7 +235,9 @@ int main(int argc, char** argv) {
       ->type_name("R");
   cli.add_option("--plot", plot, "also draw a Fig. 4.5-style torque map with tools/plot_curve.py")
       ->type_name("FILE.png");
-  cli.footer("Exit status: 0 done, 1 a bad parameter file or feature list, or plotting failed,\n"
+  cli.footer("The CSV is written to stdout as it is computed. Exit status: 0 done, 1 a bad\n"
+             "parameter file or feature list, stdout cannot be written (a reader that closes\n"
+             "the pipe early, e.g. '| head': exit 1 without a message), or plotting failed;\n"
              "2 bad usage.");
   if (auto rc = app.Parse(argc, argv)) return *rc;
   const double rate = ParseNumber(rate_arg, "--rate-rads");
@@ -148,50 +254,99 @@ int main(int argc, char** argv) {
     return apps::kExitFailed;
   }
 
-  std::ostringstream csv;
-  csv << "speed_kmh,angle_rad,rate_rads,torque_Nm";
-  for (auto name : feel::kFeatureNames) csv << ',' << name << "_Nm";
-  csv << '\n';
-  char buf[64];
-  auto num = [&buf](double v) {
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    return std::string(buf);
-  };
-  for (double v_kmh : speeds) {
-    for (long i = 0; i < angles.count; ++i) {
-      const double x = angles.At(i);
-      const feel::FeelOutput o = feel::EvaluateStaticPoint(params, x, rate, v_kmh / 3.6);
-      csv << num(v_kmh) << ',' << num(x) << ',' << num(rate) << ',' << num(o.torque_request_Nm);
-      for (double c : o.contribution_Nm) csv << ',' << num(c);
-      csv << '\n';
-    }
-  }
-  std::cout << csv.str();
-  if (!std::cout.flush()) {
-    app.Error("cannot write the CSV to standard output");
-    return apps::kExitFailed;
-  }
+  // A write to a closed pipe fails with EPIPE instead of killing us, so the plot's temporary
+  // folder is always removed; EPIPE then ends the run quietly with exit 1 (the reader chose).
+  std::signal(SIGPIPE, SIG_IGN);
 
-  if (!plot.empty()) {
-    const std::string tmp = plot + ".csv";
-    {
-      std::ofstream f(tmp);
-      f << csv.str();
-      f.close();
-      if (!f) {
-        app.Error(tmp + ": cannot write the plot's input CSV");
-        std::filesystem::remove(tmp);
-        return apps::kExitFailed;
-      }
+  Sink out{stdout};
+  static char stdout_buf[1 << 16];
+  std::setvbuf(stdout, stdout_buf, _IOFBF, sizeof stdout_buf);
+  auto stdout_failed = [&out]() {
+    if (out.error != EPIPE) {
+      app.Error(std::string("cannot write the CSV to standard output: ") +
+                std::strerror(out.error));
     }
-    const std::string cmd = "\"" + Python() + "\" \"" + ToolsDir() + "/plot_curve.py\" \"" + tmp +
-                            "\" -o \"" + plot + "\" --title \"Reference torque map (" + params.features.ToString() + ")\"";
-    const int rc = std::system(cmd.c_str());
-    std::filesystem::remove(tmp);
-    if (rc != 0) {
-      app.Error("plotting failed (" + cmd + ")");
+    return apps::kExitFailed;
+  };
+
+  std::optional<TempDir> tmp;
+  Sink data;
+  std::string data_path;
+  if (!plot.empty()) {
+    tmp.emplace();
+    if (tmp->path().empty()) {
+      app.Error(std::string("cannot create a temporary folder for the plot's data: ") +
+                std::strerror(tmp->error()));
       return apps::kExitFailed;
     }
+    data_path = tmp->path() + "/curve.csv";
+    data.f = std::fopen(data_path.c_str(), "w");
+    if (!data.f) {
+      app.Error(data_path + ": cannot write the plot's data: " + std::strerror(errno));
+      return apps::kExitFailed;
+    }
+  }
+  auto data_failed = [&]() {
+    app.Error(data_path + ": cannot write the plot's data: " + std::strerror(data.error));
+    return apps::kExitFailed;
+  };
+  // The plot's data holds only the columns plot_curve.py draws (the first four).
+  std::string plot_row;
+  auto emit = [&](const std::string& row, std::size_t four_columns) {
+    if (!out.Write(row)) return false;
+    if (!data.f) return true;
+    plot_row.assign(row, 0, four_columns);
+    plot_row += '\n';
+    return data.Write(plot_row);
+  };
+
+  std::string row = "speed_kmh,angle_rad,rate_rads,torque_Nm";
+  std::size_t four = row.size();
+  for (auto name : feel::kFeatureNames) row.append(",").append(name).append("_Nm");
+  row += '\n';
+  bool ok = emit(row, four);
+  for (std::size_t s = 0; ok && s < speeds.size(); ++s) {
+    const double v_kmh = speeds[s];
+    for (long i = 0; ok && i < angles.count; ++i) {
+      const double x = angles.At(i);
+      const feel::FeelOutput o = feel::EvaluateStaticPoint(params, x, rate, v_kmh / 3.6);
+      row.clear();
+      AppendNum(row, v_kmh);
+      row += ',';
+      AppendNum(row, x);
+      row += ',';
+      AppendNum(row, rate);
+      row += ',';
+      AppendNum(row, o.torque_request_Nm);
+      four = row.size();
+      for (double c : o.contribution_Nm) {
+        row += ',';
+        AppendNum(row, c);
+      }
+      row += '\n';
+      ok = emit(row, four);
+    }
+  }
+  if (ok) ok = out.Flush();
+  if (out.error) {
+    if (data.f) std::fclose(data.f);
+    return stdout_failed();
+  }
+  if (!data.f) return apps::kExitOk;
+
+  const bool flushed = data.Flush();
+  errno = 0;
+  if (std::fclose(data.f) != 0 && flushed) data.error = errno ? errno : EIO;
+  if (data.error) return data_failed();
+  // plot_curve.py writes the PNG atomically (a temporary file beside it, then a rename).
+  // "--output=NAME" and "--" keep a name that starts with '-' from being read as an option.
+  const std::string why = RunQuiet({Python(), ToolsDir() + "/plot_curve.py", "--output=" + plot,
+                                    "--title=Reference torque map (" +
+                                        params.features.ToString() + ")",
+                                    "--", data_path});
+  if (!why.empty()) {
+    app.Error("plotting failed (" + why + ")");
+    return apps::kExitFailed;
   }
   return apps::kExitOk;
 }

@@ -255,7 +255,7 @@ class CurveTool(common_cli.CommonCli, unittest.TestCase):
         exe = os.path.abspath(EXE) if os.sep in EXE else EXE  # run in another folder
         with tempfile.TemporaryDirectory() as d:
             for name in ("$(touch pwned).png", "`touch pwned`.png", 'a"; touch pwned; ".png',
-                         "'; touch pwned; '.png"):
+                         "'; touch pwned; '.png", "-dash.png", "--title.png"):
                 r = subprocess.run([exe, "--speeds-kmh", "30", "--angles-rad", "0:1:0.5",
                                     "--plot", name], capture_output=True, text=True, cwd=d)
                 self.assertFalse(os.path.exists(os.path.join(d, "pwned")), name)
