@@ -147,19 +147,26 @@ class CurveTool(common_cli.CommonCli, unittest.TestCase):
         return r.stderr
 
     def test_memory_is_bounded_while_streaming(self):
-        # 300003 rows (21 MB of CSV) to /dev/null; the peak RSS of that one child is
-        # measured in a fresh interpreter so no other child of this test counts.
+        # The peak RSS of one child, measured in a fresh interpreter so no other child of this
+        # test counts: 300003 rows (21 MB of CSV) to /dev/null against a one-row run (so a
+        # sanitizer build's larger baseline does not matter). Held in memory: 47 MB against
+        # 4 MB; streamed: about 4.5 MB against 4 MB.
         script = textwrap.dedent("""
             import resource, subprocess, sys
             r = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL)
             print(r.returncode, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
         """)
-        r = subprocess.run([sys.executable, "-c", script, EXE, "--speeds-kmh", "30,60,90",
-                            "--angles-rad", "-10:10:0.0002"], capture_output=True, text=True)
-        rc, peak_kb = map(int, r.stdout.split())
-        self.assertEqual(rc, 0, r.stderr)
-        # held in memory: 47 MB; streamed: about 4 MB (a one-row run's RSS)
-        self.assertLess(peak_kb, 16 * 1024, f"peak RSS {peak_kb} kB for 300003 rows")
+
+        def peak_kb(angles):
+            r = subprocess.run([sys.executable, "-c", script, EXE, "--speeds-kmh", "30,60,90",
+                                "--angles-rad", angles], capture_output=True, text=True)
+            rc, kb = map(int, r.stdout.split())
+            self.assertEqual(rc, 0, r.stderr)
+            return kb
+
+        one_row, many = peak_kb("0:0:1"), peak_kb("-10:10:0.0002")
+        self.assertLess(many - one_row, 8 * 1024,
+                        f"peak RSS {many} kB for 300003 rows, {one_row} kB for 3")
 
     def test_rows_stream_before_the_end_and_a_closed_pipe_ends_it_quietly(self):
         # 14 million rows: the first ones must arrive at once; when the reader closes the pipe
