@@ -220,6 +220,9 @@ int main(int argc, char** argv) {
   for (const auto& f : files) {
     try {
       scenarios.push_back(sim::LoadScenario(f, overrides));
+      for (const auto& w : scenarios.back().warnings) {
+        std::fprintf(stderr, "steerfeel-sim: warning: %s\n", w.c_str());
+      }
     } catch (const std::exception& e) {
       app.Error(e.what());
       return apps::kExitUsage;

@@ -497,6 +497,13 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
       for (const auto& ph : d) {
         MapReader pr(ph, file, "driver[" + std::to_string(i++) + "]");
         s.driver.push_back(ReadPhase(pr, file));
+        const auto& start = s.driver.back().start_s;
+        if (start && *start >= s.duration_s) {
+          s.warnings.push_back(config::Location(file, ph) + "driver[" + std::to_string(i - 1) + "]: " +
+                               s.driver.back().type + " phase starts at " + Text(*start) +
+                               " s, at or after the end of the run (duration_s = " +
+                               Text(s.duration_s) + " s): it never runs");
+        }
       }
     }
   }
@@ -545,12 +552,17 @@ std::string ResolvedScenarioYaml(const Scenario& sc) {
   for (const auto& kv : src) {
     const std::string k = kv.first.Scalar();
     if (k == "vehicle" || k == "rig" || k == "feel" || k == "road" || k == "link" ||
-        k == "driver" || k == "name" || k == "dt_s" || k == "controller_period_s") {
+        k == "driver" || k == "name" || k == "dt_s" || k == "controller_period_s" ||
+        k == "duration_s" || k == "seed" || k == "record_every") {
       continue;
     }
     out[k] = YAML::Clone(kv.second);
   }
   out["name"] = sc.name;
+  // Defaults written out, so the file says everything the run used.
+  out["duration_s"] = YAML::Load(Number(sc.duration_s));
+  out["seed"] = sc.seed;
+  out["record_every"] = sc.record_every;
   out["dt_s"] = YAML::Load(Number(sc.dt_s));
   if (sc.controller_period_s > 0) {
     out["controller_period_s"] = YAML::Load(Number(sc.controller_period_s));
@@ -595,6 +607,20 @@ std::string ResolvedScenarioYaml(const Scenario& sc) {
     YAML::Node d(YAML::NodeType::Sequence);
     for (const auto& phase : driver) {
       YAML::Node ph = YAML::Clone(phase);
+      // The driver's arm (phases that track an angle): its defaults written out.
+      const std::string type = ph.IsMap() && ph["type"] && ph["type"].IsScalar()
+                                   ? ph["type"].Scalar() : std::string();
+      if (type == "ramp" || type == "weave" || type == "hold" || type == "path_following") {
+        const plant::HandArmParams d;
+        YAML::Node arm = ph["arm"] && ph["arm"].IsMap() ? ph["arm"] : YAML::Node(YAML::NodeType::Map);
+        const std::pair<const char*, double> fields[] = {
+            {"kp_Nm_per_rad", d.kp_Nm_per_rad}, {"kd_Nms_per_rad", d.kd_Nms_per_rad},
+            {"max_torque_Nm", d.max_torque_Nm}, {"lag_time_constant_s", d.lag_time_constant_s}};
+        for (const auto& [key, value] : fields) {
+          if (!arm[key]) arm[key] = YAML::Load(Number(value));
+        }
+        ph["arm"] = arm;
+      }
       if (ph.IsMap() && ph["track"] && ph["track"].IsScalar()) {
         ph["track"] = std::filesystem::absolute(Resolve(sc.file, ph["track"].Scalar()))
                           .lexically_normal()

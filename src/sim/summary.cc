@@ -88,6 +88,7 @@ std::string SummaryJson(const Scenario& sc, const RunResult& r, const Provenance
   for (const auto& [name, value] : r.metrics) metrics[name] = Number(value);
   j["metrics"] = std::move(metrics);
   j["notes"] = sc.notes;
+  j["warnings"] = sc.warnings;
   const bool known = !prov.commit.empty();
   j["provenance"] = Json{{"command_line", TextOrNull(prov.command_line)},
                          {"version", TextOrNull(prov.version)},

@@ -180,5 +180,37 @@ TEST(Scenario, NamesThatWouldLeaveTheOutputFolderAreRefusedNamingFileLineAndName
   ExpectError(Write("bad name.yaml", "duration_s: 1\n"), {"bad name", "letters, digits"});
 }
 
+TEST(Scenario, ADriverPhaseThatStartsAfterTheRunIsAWarningNamingTheLine) {
+  const Scenario s = LoadScenario(Write("late.yaml",
+                                        "duration_s: 5\n"
+                                        "driver:\n"
+                                        "  - {type: hold, angle_rad: 0.1, duration_s: 1}\n"
+                                        "  - {type: hands_off, start_s: 6}\n"));
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("late.yaml:4"), std::string::npos) << s.warnings[0];
+  EXPECT_NE(s.warnings[0].find("driver[1]"), std::string::npos) << s.warnings[0];
+  EXPECT_NE(s.warnings[0].find("never runs"), std::string::npos) << s.warnings[0];
+  const Scenario ok = LoadScenario(Write("ok.yaml", "duration_s: 5\n"
+                                                    "driver: [{type: hands_off, start_s: 4}]\n"));
+  EXPECT_TRUE(ok.warnings.empty());
+}
+
+TEST(Scenario, TheResolvedScenarioWritesTheDefaultsOut) {
+  // duration_s, seed, record_every and the arm's four gains are not in the file: the resolved
+  // scenario must still say them (defaults: 10 s, seed 1, every step, kp 100, kd 5, 15 N m,
+  // 5 ms).
+  const Scenario s = LoadScenario(Write("defaults.yaml", "driver: [{type: hold, angle_rad: 0.1}]\n"));
+  const YAML::Node r = YAML::Load(ResolvedScenarioYaml(s));
+  EXPECT_EQ(r["duration_s"].as<double>(), 10.0);
+  EXPECT_EQ(r["seed"].as<int>(), 1);
+  EXPECT_EQ(r["record_every"].as<int>(), 1);
+  const YAML::Node arm = r["driver"][0]["arm"];
+  ASSERT_TRUE(arm.IsMap());
+  EXPECT_EQ(arm["kp_Nm_per_rad"].as<double>(), 100.0);
+  EXPECT_EQ(arm["kd_Nms_per_rad"].as<double>(), 5.0);
+  EXPECT_EQ(arm["max_torque_Nm"].as<double>(), 15.0);
+  EXPECT_EQ(arm["lag_time_constant_s"].as<double>(), 0.005);
+}
+
 }  // namespace
 }  // namespace steerfeel::sim

@@ -85,6 +85,10 @@ struct Scenario {
   std::vector<DriverPhaseSpec> driver;
   std::vector<Expectation> expect;
 
+  /// Things that load but look wrong (e.g. a driver phase that starts after the run ends),
+  /// each naming the file and line; printed by steerfeel-sim and listed in summary.json.
+  std::vector<std::string> warnings;
+
   /// The scenario's YAML after the --set overrides (for ResolvedScenarioYaml()); null when the
   /// scenario was built in code.
   YAML::Node source;
