@@ -1,6 +1,7 @@
 #include "steerfeel/plant/column.h"
 
 #include <cmath>
+#include <limits>
 
 #include "steerfeel/plant/rig_param_check.h"
 
@@ -19,6 +20,13 @@ void ColumnParams::Validate() const {
               ParamError::Format(coulomb_friction_Nm) + ")");
   Require(std::isfinite(stick_velocity_rads) && stick_velocity_rads > 0.0, "stick_velocity_rads",
           stick_velocity_rads, "must be finite and > 0");
+}
+
+StepLimit ColumnParams::MaxStep(double total_inertia_kgm2) const {
+  StepLimit l{std::numeric_limits<double>::infinity(), "rig.column",
+              "viscous pole: b dt / J <= 1", "damping_Nms_per_rad, wheel_column_inertia_kgm2"};
+  if (damping_Nms_per_rad > 0.0) l.max_dt_s = total_inertia_kgm2 / damping_Nms_per_rad;
+  return l;
 }
 
 namespace {

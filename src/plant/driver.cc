@@ -160,6 +160,16 @@ void HandArmParams::validate() const {
   RequireNonNegative(where, "lag_time_constant_s", lag_time_constant_s);
 }
 
+StepLimit HandArmParams::MaxStep(double J, double b) const {
+  StepLimit damp{std::numeric_limits<double>::infinity(), "driver arm",
+                 "damping: (kd + b_column) dt / J_wheel <= 1", "kd_Nms_per_rad"};
+  if (kd_Nms_per_rad + b > 0.0) damp.max_dt_s = J / (kd_Nms_per_rad + b);
+  StepLimit stiff{std::numeric_limits<double>::infinity(), "driver arm",
+                  "stiffness: sqrt(kp / J_wheel) dt <= 0.5", "kp_Nm_per_rad"};
+  if (kp_Nm_per_rad > 0.0) stiff.max_dt_s = 0.5 / std::sqrt(kp_Nm_per_rad / J);
+  return Tighter(damp, stiff);
+}
+
 HandArm::HandArm(const HandArmParams& params) : p_(params) { p_.validate(); }
 
 void HandArm::reset(double torque_Nm) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "steerfeel/plant/integrator.h"
@@ -34,6 +35,21 @@ void RackActuatorParams::Validate() const {
           "must be > obstacle_min_rad (" + ParamError::Format(obstacle_min_rad) + ")");
   Require(positive(blocked_tolerance_rad), "blocked_tolerance_rad", blocked_tolerance_rad,
           "must be finite and > 0");
+}
+
+StepLimit RackActuatorParams::MaxStep() const {
+  StepLimit vel{inertia_kgm2 / (velocity_gain_Nms_per_rad + damping_Nms_per_rad), "rig.rack",
+                "velocity loop: (Kv + b) dt / J <= 1",
+                "velocity_gain_Nms_per_rad, damping_Nms_per_rad, inertia_kgm2"};
+  StepLimit pi{std::numeric_limits<double>::infinity(), "rig.rack",
+               "velocity PI: sqrt(Ki / J) dt <= 0.5",
+               "velocity_integral_gain_Nm_per_rad, inertia_kgm2"};
+  if (velocity_integral_gain_Nm_per_rad > 0.0) {
+    pi.max_dt_s = 0.5 / std::sqrt(velocity_integral_gain_Nm_per_rad / inertia_kgm2);
+  }
+  StepLimit pos{0.5 / position_gain_per_s, "rig.rack", "position loop: Kp dt <= 0.5",
+                "position_gain_per_s"};
+  return Tighter(Tighter(vel, pi), pos);
 }
 
 namespace {

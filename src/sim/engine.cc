@@ -42,6 +42,8 @@ bool AllFinite(const plant::RigOutput& r, const plant::VehicleOutput& v) {
 
 }  // namespace
 
+std::string FirstNonFiniteState(const plant::RigOutput&, const plant::VehicleOutput&) { return ""; }
+
 std::unique_ptr<plant::VehicleModel> MakeVehicle(const Scenario& sc) {
   if (sc.vehicle_model == "single_track") {
     return std::make_unique<plant::SingleTrackVehicleModel>(sc.vehicle);

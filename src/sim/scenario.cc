@@ -13,6 +13,7 @@
 #include "steerfeel/config/yaml_util.h"
 #include "steerfeel/plant/piecewise_linear.h"
 #include "steerfeel/plant/track.h"
+#include "steerfeel/sim/scenario_checks.h"
 
 namespace steerfeel::sim {
 
@@ -491,6 +492,7 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
     }
   }
   r.Finish();
+  CheckPhysicalPlausibility(s, root);  // issue 10: scenario_checks.h
   return s;
 }
 

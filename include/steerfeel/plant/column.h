@@ -32,6 +32,13 @@ struct ColumnParams {
 
   /// @throws ParamError (std::invalid_argument) naming the field, its value and the rule.
   void Validate() const;
+
+  /// The largest step at which the column's update is accurate, for total inertia J (the
+  /// wheel's plus what is reflected onto it): the viscous pole 1 - b dt / J of the
+  /// semi-implicit Euler step must stay in [0, 1): dt <= J / b (model parameters; defaults
+  /// 0.86 s, no practical bound). Stiction needs no bound: a velocity that would cross zero
+  /// within a step is stopped there (Step), whatever dt.
+  StepLimit MaxStep(double total_inertia_kgm2) const;
 };
 
 class Column {

@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 
+#include "steerfeel/plant/integrator.h"
 #include "steerfeel/plant/lag_gain.h"
 #include "steerfeel/plant/track.h"
 
@@ -159,6 +160,15 @@ struct HandArmParams {
   double lag_time_constant_s = 0.005; ///< >= 0, neuromuscular/activation lag (0 = none)
   /// @throws std::invalid_argument naming the field, its value and the rule.
   void validate() const;
+  /// The largest step at which the arm, acting on a wheel of inertia J (the rig's total at the
+  /// wheel) with column damping b, is accurate and stable under the semi-implicit Euler step
+  /// (model parameters), the tighter of:
+  ///  - its damping: pole 1 - (kd + b) dt / J in [0, 1): dt <= J / (kd + b);
+  ///  - its stiffness: natural frequency sqrt(kp / J) sampled >= 12 times a period:
+  ///    dt <= 0.5 / sqrt(kp / J).
+  /// The neuromuscular lag is exact (FirstOrderLagStep): no bound of its own. Defaults on the
+  /// thesis rig (J = 0.0431 kg m^2): 8.5 ms (damping).
+  StepLimit MaxStep(double wheel_inertia_kgm2, double wheel_damping_Nms_per_rad) const;
 };
 
 class HandArm {

@@ -17,6 +17,7 @@
 // Everything here is a pure template on Eigen fixed-size vectors: no allocation.
 
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -26,6 +27,21 @@ namespace steerfeel::plant {
 
 template <int N>
 using Vec = Eigen::Matrix<double, N, 1>;
+
+/// The time-step range of a model: the largest step at which its update stays accurate and
+/// stable, and the condition that sets it (docs/ranges.md). Every model states one next to it;
+/// the scenario loader refuses a dt_s beyond any of them (sim/scenario_checks.h).
+struct StepLimit {
+  double max_dt_s = std::numeric_limits<double>::infinity();
+  const char* model = "";   // e.g. "rig.rack"
+  const char* rule = "";    // e.g. "velocity loop: (Kv + b) dt / J <= 1"
+  const char* fields = "";  // the parameters that set it
+};
+
+/// The tighter (smaller max_dt_s) of two limits; `a` when they are equal.
+inline StepLimit Tighter(const StepLimit& a, const StepLimit& b) {
+  return b.max_dt_s < a.max_dt_s ? b : a;
+}
 
 /// One semi-implicit Euler step of q'' = accel(q, v, t):
 ///   v <- v + dt * accel(q, v, t);  q <- q + dt * v.

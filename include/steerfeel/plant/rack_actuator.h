@@ -14,7 +14,11 @@
 // obstacle_min_rad / obstacle_max_rad model a curb: the pinion stops there while the reference
 // runs on, so reference - measured grows (what the feel model's obstacle detection, 4.3.1,
 // looks for). load_torque_Nm: + pushes the pinion towards + angle.
-// Stability needs Kv / J * dt < 2 (defaults: 0.25 at 1 kHz).
+// Stability needs Kv / J * dt < 2 (defaults: 0.25 at 1 kHz). MaxStep() states the range in
+// which the discrete servo is also accurate (see there); beyond it the pinion limit-cycles
+// between +-max_rate_rads (at the defaults and dt = 30 ms: test/sim/physics_test.cc).
+
+#include "steerfeel/plant/integrator.h"
 
 namespace steerfeel::plant {
 
@@ -43,6 +47,16 @@ struct RackActuatorParams {
 
   /// @throws ParamError (std::invalid_argument) naming the field, its value and the rule.
   void Validate() const;
+
+  /// The largest step at which the servo's discrete update is accurate and stable, from its
+  /// gains (model parameters), the tightest of:
+  ///  - velocity loop: the semi-implicit Euler pole 1 - (Kv + b) dt / J must stay in [0, 1)
+  ///    (no sign-alternating overshoot; < 2 is the bare stability edge): dt <= J / (Kv + b);
+  ///  - velocity PI: its natural frequency sqrt(Ki / J) sampled >= 12 times a period:
+  ///    dt <= 0.5 / sqrt(Ki / J);
+  ///  - position loop: pole 1 - Kp dt in [0.5, 1): dt <= 0.5 / Kp.
+  /// Defaults: 3.92 ms (velocity loop), so the thesis's 1 ms is well inside.
+  StepLimit MaxStep() const;
 };
 
 class RackActuator {

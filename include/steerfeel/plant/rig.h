@@ -40,6 +40,17 @@ struct RigParams {
 
   /// @throws ParamError (std::invalid_argument); the field is dotted ("column.stiction_Nm").
   void Validate() const;
+
+  /// Total inertia at the wheel: wheel + column + FFb rotor reflected through the gearbox.
+  double WheelInertia_kgm2() const {
+    return column.wheel_column_inertia_kgm2 + ffb.rotor_inertia_kgm2 * gearbox.ratio * gearbox.ratio;
+  }
+  /// The tightest step limit of the rig's models: rack servo and column (see theirs). The FFb
+  /// torque lag and the encoder's speed filter are exact discretisations of first-order lags
+  /// (integrator.h, FirstOrderLagStep): stable and exact for a held input at any dt, so they
+  /// add no bound; the encoder's window spans speed_window_samples steps, a latency of
+  /// window * dt / 2 that a larger dt lengthens but does not destabilise.
+  StepLimit MaxStep() const { return Tighter(rack.MaxStep(), column.MaxStep(WheelInertia_kgm2())); }
 };
 
 /// Inputs of one step. Angles ISO 8855: + = counter-clockwise wheel = turning left.

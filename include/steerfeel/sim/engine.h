@@ -42,6 +42,10 @@ namespace steerfeel::sim {
 /// Builds the vehicle model a scenario names. @throws std::invalid_argument.
 std::unique_ptr<plant::VehicleModel> MakeVehicle(const Scenario& sc);
 
+/// The first non-finite state of the plant's outputs as "rig.FIELD" or "vehicle.FIELD", or ""
+/// if every one is finite. Covers every double of RigOutput and VehicleOutput.
+std::string FirstNonFiniteState(const plant::RigOutput& r, const plant::VehicleOutput& v);
+
 /// The plant side: driver, rig, vehicle and the scenario's profiles. Knows nothing of the
 /// controller but the frame it produces and the command it consumes.
 class PlantSide {
