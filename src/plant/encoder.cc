@@ -1,6 +1,7 @@
 #include "steerfeel/plant/encoder.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "steerfeel/plant/integrator.h"
@@ -35,7 +36,14 @@ Encoder::Encoder(const EncoderParams& params, double gear_ratio)
 }
 
 std::int64_t Encoder::CountsFor(double wheel_angle_rad) const {
-  return static_cast<std::int64_t>(std::floor(gear_ratio_ * wheel_angle_rad / motor_step_rad_));
+  // A double beyond int64's range (or NaN) converted to int64 is undefined behaviour: saturate
+  // (+-inf, huge angles) and read NaN as 0. -2^63 is exact in a double; 2^63 is one past max.
+  const double c = std::floor(gear_ratio_ * wheel_angle_rad / motor_step_rad_);
+  constexpr double kTwo63 = 9223372036854775808.0;
+  if (std::isnan(c)) return 0;
+  if (c >= kTwo63) return std::numeric_limits<std::int64_t>::max();
+  if (c < -kTwo63) return std::numeric_limits<std::int64_t>::min();
+  return static_cast<std::int64_t>(c);
 }
 
 void Encoder::Reset(double wheel_angle_rad) {
@@ -58,7 +66,7 @@ void Encoder::Step(double wheel_angle_rad, double dt_s) {
   if (filled_ < p_.speed_window_samples + 1) ++filled_;
   const int oldest = (head_ - (filled_ - 1) + kRing) % kRing;
   const double span_s = time_s_ - hist_time_s_[oldest];
-  const double raw = span_s > 0.0 ? static_cast<double>(counts_ - hist_counts_[oldest]) *
+  const double raw = span_s > 0.0 ? (static_cast<double>(counts_) - static_cast<double>(hist_counts_[oldest])) *
                                         wheel_step_rad_ / span_s
                                   : 0.0;
   rate_rads_ = FirstOrderLagStep(rate_rads_, raw, p_.speed_filter_time_constant_s, dt_s, lag_gain_);

@@ -1,6 +1,10 @@
 #include "steerfeel/sim/engine.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -28,21 +32,60 @@ long long WholeMultiple(double value, double unit) {
   return static_cast<long long>(r);
 }
 
-bool AllFinite(const plant::RigOutput& r, const plant::VehicleOutput& v) {
-  const double xs[] = {r.wheel_angle_rad, r.wheel_rate_rads, r.encoder_angle_rad,
-                       r.encoder_rate_rads, r.actuator_torque_Nm, r.estimated_torque_Nm,
-                       r.pinion_angle_rad, r.pinion_rate_rads, v.speed_mps, v.lat_accel_mps2,
-                       v.yaw_rate_rads, v.x_m, v.y_m, v.heading_rad, v.rack_load_Nm,
-                       v.aligning_torque_Nm};
-  for (double x : xs) {
-    if (!std::isfinite(x)) return false;
+struct NamedState {
+  const char* name;
+  double value;
+};
+
+// The first non-finite double of the rig's and the vehicle's outputs (every one of them:
+// rig.h RigOutput, vehicle.h VehicleOutput), or {nullptr, 0}. No allocation.
+NamedState FirstNonFinite(const plant::RigOutput& r, const plant::VehicleOutput& v) {
+  const NamedState xs[] = {
+      {"rig.wheel_angle_rad", r.wheel_angle_rad},
+      {"rig.wheel_rate_rads", r.wheel_rate_rads},
+      {"rig.encoder_angle_rad", r.encoder_angle_rad},
+      {"rig.encoder_rate_rads", r.encoder_rate_rads},
+      {"rig.actuator_torque_Nm", r.actuator_torque_Nm},
+      {"rig.motor_torque_Nm", r.motor_torque_Nm},
+      {"rig.cogging_torque_Nm", r.cogging_torque_Nm},
+      {"rig.estimated_torque_Nm", r.estimated_torque_Nm},
+      {"rig.friction_torque_Nm", r.friction_torque_Nm},
+      {"rig.pinion_angle_rad", r.pinion_angle_rad},
+      {"rig.pinion_rate_rads", r.pinion_rate_rads},
+      {"rig.pinion_reference_rad", r.pinion_reference_rad},
+      {"rig.rack_actuator_torque_Nm", r.rack_actuator_torque_Nm},
+      {"vehicle.speed_mps", v.speed_mps},
+      {"vehicle.lat_accel_mps2", v.lat_accel_mps2},
+      {"vehicle.yaw_rate_rads", v.yaw_rate_rads},
+      {"vehicle.sideslip_rad", v.sideslip_rad},
+      {"vehicle.slip_front_rad", v.slip_front_rad},
+      {"vehicle.slip_rear_rad", v.slip_rear_rad},
+      {"vehicle.x_m", v.x_m},
+      {"vehicle.y_m", v.y_m},
+      {"vehicle.heading_rad", v.heading_rad},
+      {"vehicle.road_wheel_angle_rad", v.road_wheel_angle_rad},
+      {"vehicle.front_lateral_force_N", v.front_lateral_force_N},
+      {"vehicle.rear_lateral_force_N", v.rear_lateral_force_N},
+      {"vehicle.front_axle_load_N", v.front_axle_load_N},
+      {"vehicle.front_pneumatic_trail_m", v.front_pneumatic_trail_m},
+      {"vehicle.aligning_torque_Nm", v.aligning_torque_Nm},
+      {"vehicle.standstill_torque_Nm", v.standstill_torque_Nm},
+      {"vehicle.kingpin_moment_Nm", v.kingpin_moment_Nm},
+      {"vehicle.rack_load_Nm", v.rack_load_Nm},
+      {"vehicle.kinematic_weight", v.kinematic_weight},
+  };
+  for (const NamedState& x : xs) {
+    if (!std::isfinite(x.value)) return x;
   }
-  return true;
+  return {nullptr, 0.0};
 }
 
 }  // namespace
 
-std::string FirstNonFiniteState(const plant::RigOutput&, const plant::VehicleOutput&) { return ""; }
+std::string FirstNonFiniteState(const plant::RigOutput& r, const plant::VehicleOutput& v) {
+  const NamedState s = FirstNonFinite(r, v);
+  return s.name ? s.name : "";
+}
 
 std::unique_ptr<plant::VehicleModel> MakeVehicle(const Scenario& sc) {
   if (sc.vehicle_model == "single_track") {
@@ -111,6 +154,7 @@ void PlantSide::Step(const control::ActuatorCommand& cmd, double t, double dt) {
   plant::VehicleInput vin;
   vin.pinion_angle_rad = r.pinion_angle_rad;
   vin.speed_mps = speed;
+  const double x0 = veh.x_m, y0 = veh.y_m;  // veh is the vehicle's output: read before Step
   const plant::VehicleOutput& v = vehicle_->Step(vin, dt);
 
   std::uint32_t h = 0;
@@ -119,8 +163,61 @@ void PlantSide::Step(const control::ActuatorCommand& cmd, double t, double dt) {
   if (r.rack_blocked || r.rack_at_obstacle || r.rack_at_end_stop) h |= kHealthRackBlocked;
   if (v.status & plant::kVehicleNonFiniteInput) h |= kHealthVehicleInputFault;
   if (v.status & plant::kVehicleSubstepLimit) h |= kHealthVehicleSubstepLimit;
-  if (!AllFinite(r, v)) h |= kHealthPlantNonFinite;
+  if (const NamedState bad = FirstNonFinite(r, v); bad.name) {
+    h |= kHealthPlantNonFinite;
+    Note("%s = %g: non-finite state", bad.name, bad.value);
+  }
+  h |= Implausible(r, v, speed, std::hypot(v.x_m - x0, v.y_m - y0) / dt);
   health_ = h;
+}
+
+std::uint32_t PlantSide::Implausible(const plant::RigOutput& r, const plant::VehicleOutput& v,
+                                     double commanded_mps, double ground_speed_mps) {
+  // What no real car or rig does (docs/ranges.md). NaN compares false: non-finite states are
+  // plant_non_finite's.
+  // Ground speed from the pose: the speed is prescribed, so the car cannot move over the
+  // ground much faster than commanded; sideslip adds at most |u| tan(beta) and a road car
+  // stays far below beta = 63 deg (physics; 2x + 5 m/s leaves room for the kinematic model
+  // at low speed).
+  const double ground_max = 2.0 * std::abs(commanded_mps) + 5.0;
+  if (ground_speed_mps > ground_max) {
+    Note("vehicle: ground speed %g m/s > 2 |commanded %g m/s| + 5 m/s", ground_speed_mps,
+         commanded_mps);
+    return kHealthPlantImplausible;
+  }
+  // Lateral acceleration: tyres transmit at most mu * peak factor D (~ 1) times g; 2 g for
+  // mu <= 1, scaled with a higher road mu (physics; model parameter road.friction_coefficient).
+  const double ay_max = 2.0 * 9.81 * std::max(1.0, sc_.vehicle.friction_coefficient);
+  if (std::abs(v.lat_accel_mps2) > ay_max) {
+    Note("vehicle: lateral acceleration %g m/s^2 beyond %g m/s^2 (2 g x max(1, mu))",
+         v.lat_accel_mps2, ay_max);
+    return kHealthPlantImplausible;
+  }
+  // Encoder counts: +-2^40 counts is 2^40 / 4096 / 9 ~ 3e7 wheel turns (model: encoder.h);
+  // beyond it the count has left every angle a rig can reach (and nears int64's range).
+  constexpr std::int64_t kMaxCounts = std::int64_t{1} << 40;
+  if (r.encoder_counts > kMaxCounts || r.encoder_counts < -kMaxCounts) {
+    Note("rig: encoder counts %lld beyond +-2^40", static_cast<long long>(r.encoder_counts));
+    return kHealthPlantImplausible;
+  }
+  // Wheel angle: the wheel has no hard stop in the model, the generator's end-stop torque
+  // holds it near the rack's travel (model parameters rack.travel_rad * steering_ratio, thesis
+  // 3.1: +-9 rad); more than one turn (2 pi) beyond it no driver can turn a real rig.
+  const double wheel_max = sc_.rig.rack.travel_rad * sc_.rig.steering_ratio + 2.0 * std::numbers::pi;
+  if (std::abs(r.wheel_angle_rad) > wheel_max) {
+    Note("rig: wheel angle %g rad beyond the rack's travel + one turn (%g rad)", r.wheel_angle_rad,
+         wheel_max);
+    return kHealthPlantImplausible;
+  }
+  return 0;
+}
+
+void PlantSide::Note(const char* format, ...) {
+  if (fault_detail_[0] != '\0') return;  // keep the first
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(fault_detail_.data(), fault_detail_.size(), format, args);
+  va_end(args);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -158,6 +158,8 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
         if (health.first_fault_bits() & b.bit) bits += (bits.empty() ? "" : ", ") + std::string(b.name);
       }
       r.fault = "fault at t = " + std::to_string(health.first_fault_tick() * sc.dt_s) + " s: " + bits;
+      // Which model and state (plant_non_finite, plant_implausible): engine.h.
+      if (const std::string d = sim.plant_fault_detail(); !d.empty()) r.fault += " (" + d + ")";
     }
     if (pacer) r.pacer_stats = pacer->Stats();
     r.passed = !health.faulted();

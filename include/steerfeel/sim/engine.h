@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,9 @@ class PlantSide {
   void Step(const control::ActuatorCommand& cmd, double t_s, double dt_s);
   /// Health bits of the last step (rig, vehicle, non-finite state).
   std::uint32_t health() const { return health_; }
+  /// What raised the first plant_non_finite or plant_implausible fault ("rig.wheel_rate_rads
+  /// = inf", "vehicle: ground speed ..."), or "" if none has.
+  const char* fault_detail() const { return fault_detail_.data(); }
 
   const plant::RigOutput& rig() const { return rig_.output(); }
   const plant::VehicleOutput& vehicle() const { return vehicle_->output(); }
@@ -74,6 +78,11 @@ class PlantSide {
   plant::Driver driver_;
   plant::DriverOutput driver_out_;
   std::uint32_t health_ = 0;
+  std::uint32_t Implausible(const plant::RigOutput& r, const plant::VehicleOutput& v,
+                           double commanded_mps, double ground_speed_mps);
+  // Writes the first fault's detail (printf format); later calls keep it.
+  void Note(const char* format, ...) __attribute__((format(printf, 2, 3)));
+  std::array<char, 256> fault_detail_{};  // fixed size: the step never allocates
 };
 
 /// The closed loop of one scenario.
@@ -114,6 +123,8 @@ class Simulation {
   const plant::VehicleOutput& vehicle_output() const { return plant_.vehicle(); }
   const HealthMonitor& health() const { return health_; }
   /// True if the generator ever flagged a non-finite input or internal fault.
+  /// PlantSide::fault_detail(): which model and state raised the first plant fault.
+  const char* plant_fault_detail() const { return plant_.fault_detail(); }
   bool feel_fault_seen() const { return health_.CountOf(kHealthFeelFault) > 0; }
   /// Controller period in plant ticks (M) and the link's delay in controller periods (N).
   int ticks_per_controller_period() const { return ticks_per_period_; }

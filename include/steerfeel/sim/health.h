@@ -26,6 +26,8 @@ enum HealthBit : std::uint32_t {
   kHealthLinkMissing = 1u << 14,     // link: no frame or command in a tick after the first
   kHealthLinkLate = 1u << 15,        // link: a command answering an older frame than expected
   kHealthPacerOverrun = 1u << 16,    // pacer: a tick started after its real-time deadline
+  kHealthPlantImplausible = 1u << 17,  // rig or vehicle: a state no real car or rig reaches
+                                       // (engine.cc PlantSide::Step, docs/ranges.md)
 };
 
 constexpr std::uint32_t kHealthStatusMask = 0x000000FFu;
@@ -37,7 +39,7 @@ struct HealthBitName {
 };
 
 /// Every defined bit with its name (summary.json keys, docs/architecture.md).
-inline constexpr std::array<HealthBitName, 13> kHealthBits = {{
+inline constexpr std::array<HealthBitName, 14> kHealthBits = {{
     {kHealthFeelLimited, "feel_limited"},
     {kHealthFfbSaturated, "ffb_saturated"},
     {kHealthRackBlocked, "rack_blocked"},
@@ -51,6 +53,7 @@ inline constexpr std::array<HealthBitName, 13> kHealthBits = {{
     {kHealthLinkMissing, "link_missing"},
     {kHealthLinkLate, "link_late"},
     {kHealthPacerOverrun, "pacer_overrun"},
+    {kHealthPlantImplausible, "plant_implausible"},
 }};
 
 constexpr bool IsFault(HealthBit b) { return (b & kHealthFaultMask) != 0; }
