@@ -23,9 +23,11 @@ if(STEERFEEL_WERROR)
   target_compile_options(steerfeel_options INTERFACE -Werror)
 endif()
 if(STEERFEEL_SANITIZE)
+  # float-cast-overflow: GCC's "undefined" group leaves out float-to-integer overflow (UB, e.g.
+  # the encoder's floor() of a huge angle to int64).
   target_compile_options(steerfeel_options INTERFACE
-    -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  target_link_options(steerfeel_options INTERFACE -fsanitize=address,undefined)
+    -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(steerfeel_options INTERFACE -fsanitize=address,undefined,float-cast-overflow)
 endif()
 install(TARGETS steerfeel_options EXPORT steerfeelTargets)
 
