@@ -81,6 +81,43 @@ void CheckSpeeds(const Scenario& sc, const YAML::Node& root) {
   }
 }
 
+void CheckHandTorques(const Scenario& sc, const YAML::Node& root) {
+  const YAML::Node d = ChildOf(root, "driver");
+  if (!d.IsDefined() || !d.IsSequence()) return;
+  const std::string rule = "beyond +-" + Text(kMaxHandTorqueNm) +
+                           " N m (physics: a driver's arms exert a few tens of N m at the rim; "
+                           "the thesis's drivers stay below 8 N m)";
+  auto too_big = [](const YAML::Node& n) {
+    if (!n.IsScalar()) return false;
+    try {
+      return !(std::abs(n.as<double>()) <= kMaxHandTorqueNm);
+    } catch (const YAML::Exception&) {
+      return false;  // not a number: the phase's reader has said so
+    }
+  };
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const YAML::Node ph = d[i];
+    const std::string where = "driver[" + std::to_string(i) + "]";
+    const MapReader pr(ph, sc.file, where);
+    const YAML::Node knots = ChildOf(ph, "knots");
+    if (knots.IsSequence()) {
+      for (const auto& e : knots) {
+        if (e.IsSequence() && e.size() == 2 && too_big(e[1])) {
+          pr.Fail("knots", e, "hand torque " + e[1].Scalar() + " N m " + rule);
+        }
+      }
+    }
+    for (const char* key : {"initial_torque_Nm", "max_torque_Nm"}) {
+      if (too_big(ChildOf(ph, key))) pr.Fail(key, ChildOf(ph, key), rule);
+    }
+    const YAML::Node arm = ChildOf(ph, "arm");
+    if (arm.IsMap() && too_big(ChildOf(arm, "max_torque_Nm"))) {
+      MapReader(arm, sc.file, where + ".arm")
+          .Fail("max_torque_Nm", ChildOf(arm, "max_torque_Nm"), rule);
+    }
+  }
+}
+
 void CheckInitialWheelAngle(const Scenario& sc, const YAML::Node& root) {
   // The rack's end stops (model parameters: rig.rack.travel_rad, thesis 3.1: +-9 rad) through
   // the steering ratio: the wheel angle whose pinion reference lies at an end stop.
@@ -117,6 +154,7 @@ void CheckPhysicalPlausibility(const Scenario& sc, const YAML::Node& root) {
   CheckTimeStep(sc, root);
   CheckSpeeds(sc, root);
   CheckInitialWheelAngle(sc, root);
+  CheckHandTorques(sc, root);
 }
 
 }  // namespace steerfeel::sim

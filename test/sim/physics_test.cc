@@ -3,6 +3,8 @@
 // what no real car does (health bit plant_implausible).
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <vector>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -86,12 +88,17 @@ TEST(DtRange, ADriverArmTooStiffForTheWheelAtThisDtIsRefused) {
 // --- 2. non-finite state, named by model --------------------------------------------------
 
 TEST(NonFinite, TheFaultNamesTheModelAndTheState) {
-  // A finite hand torque of 1e308 N m (torque_profile knots have no bound of their own)
-  // overflows the column's acceleration to infinity.
-  const auto f = Write("huge.yaml",
-                       "duration_s: 0.1\nvehicle: {speed_kmh: 30}\n"
-                       "driver:\n  - {type: torque_profile, knots: [[0, 1e308], [1, 1e308]]}\n");
-  const RunResult r = RunQuiet(LoadScenario(f));
+  // A finite hand torque of 1e308 N m overflows the column's acceleration to infinity. The
+  // loader now refuses such a file (Plausible.AHandTorqueNoDriverExertsIsRefused), and no
+  // accepted file was found that blows up, so the scenario is built in code from a file.
+  Scenario s = LoadScenario(Write("huge.yaml",
+                                  "duration_s: 0.1\nvehicle: {speed_kmh: 30}\n"
+                                  "driver:\n  - {type: torque_profile, knots: [[0, 1], [1, 1]]}\n"));
+  s.driver[0].make = [] {
+    return std::make_unique<plant::TorqueProfilePhase>(
+        std::vector<plant::TorqueKnot>{{0.0, 1e308}, {1.0, 1e308}});
+  };
+  const RunResult r = RunQuiet(s);
   EXPECT_FALSE(r.passed);
   EXPECT_NE(r.fault.find("plant_non_finite"), std::string::npos) << r.fault;
   EXPECT_NE(r.fault.find("rig.wheel_"), std::string::npos) << r.fault;
@@ -136,6 +143,20 @@ TEST(Plausible, ASpeedNoRoadCarReachesIsRefused) {
               {"speed_kmh_profile", "500", "[-50, 400] km/h"});
   ExpectError(Write("rev.yaml", "vehicle: {speed_mps: -20}\n"), {"speed_mps", "-72 km/h", "[-50, 400] km/h"});
   EXPECT_NO_THROW(LoadScenario(Write("ok.yaml", "vehicle: {speed_kmh_profile: [[0, -50], [1, 400]]}\n")));
+}
+
+TEST(Plausible, AHandTorqueNoDriverExertsIsRefused) {
+  ExpectError(Write("t.yaml", "vehicle: {speed_kmh: 30}\n"
+                              "driver:\n  - {type: torque_profile, knots: [[0, 0], [1, 1e308]]}\n"),
+              {"t.yaml:3:", "driver[0].knots", "1e308", "100 N m"});
+  ExpectError(Write("b.yaml", "vehicle: {speed_kmh: 30}\n"
+                              "driver:\n  - {type: breakaway, max_torque_Nm: 500}\n"),
+              {"b.yaml:3:", "driver[0].max_torque_Nm", "500", "100 N m"});
+  ExpectError(Write("a.yaml", "vehicle: {speed_kmh: 30}\n"
+                              "driver:\n  - {type: hold, duration_s: 1, arm: {max_torque_Nm: 150}}\n"),
+              {"a.yaml:3:", "driver[0].arm.max_torque_Nm", "150", "100 N m"});
+  EXPECT_NO_THROW(LoadScenario(Write("ok.yaml", "vehicle: {speed_kmh: 30}\n"
+                              "driver:\n  - {type: torque_profile, knots: [[0, 0], [1, -100]]}\n")));
 }
 
 TEST(Plausible, TheInitialWheelAngleMustLieWithinTheRacksTravel) {
