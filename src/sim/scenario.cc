@@ -14,6 +14,7 @@
 #include "steerfeel/plant/piecewise_linear.h"
 #include "steerfeel/plant/track.h"
 #include "scenario_checks.h"
+#include "steerfeel/sim/physics_checks.h"
 
 namespace steerfeel::sim {
 
@@ -521,6 +522,7 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
     }
   }
   r.Finish();
+  CheckPhysicalPlausibility(s, root);  // issue 10: physics_checks.h
   return s;
 }
 
