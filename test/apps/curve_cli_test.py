@@ -153,6 +153,9 @@ class CurveTool(common_cli.CommonCli, unittest.TestCase):
         self.assertEqual(r.stdout, "", args)
         return r.stderr
 
+    @unittest.skipIf("ASAN_OPTIONS" in os.environ,
+                     "peak RSS is not the program's under AddressSanitizer: its quarantine keeps "
+                     "freed memory (the normal build runs this test)")
     def test_memory_is_bounded_while_streaming(self):
         # The peak RSS of one child, measured in a fresh interpreter so no other child of this
         # test counts: 300003 rows (21 MB of CSV) to /dev/null against a one-row run (so a
