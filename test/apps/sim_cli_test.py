@@ -298,13 +298,20 @@ class SimTool(common_cli.CommonCli, unittest.TestCase):
             self.assertIn(ro, r.stderr)
 
     def long_run(self, sig, code):
-        sc = self.write("long.yaml", "name: long\nduration_s: 600\nvehicle: {speed_kmh: 30}\n"
+        # 1e5 s simulated: minutes even at thousands of times real time, so the signal always
+        # arrives while it runs; it is sent once the run has started (its run.csv.partial).
+        sc = self.write("long.yaml", "name: long\nduration_s: 100000\nrecord_every: 1000\n"
+                                     "vehicle: {speed_kmh: 30}\n"
                                      "driver: [{type: hold, angle_rad: 0.2, duration_s: 1}]\n"
                                      "expect: [{metric: \"max(wheel_angle_rad)\", above: -1}]\n")
         out = os.path.join(self.d, "out")
         p = subprocess.Popen([EXE, sc, "-o", out], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
-        time.sleep(1.0)
+        partial = os.path.join(out, "long", "run.csv.partial")
+        deadline = time.monotonic() + 30
+        while not os.path.exists(partial) and time.monotonic() < deadline and p.poll() is None:
+            time.sleep(0.02)
+        time.sleep(0.2)
         p.send_signal(sig)
         stdout, stderr = p.communicate(timeout=60)
         self.assertEqual(p.returncode, code, stdout + stderr)
@@ -315,7 +322,7 @@ class SimTool(common_cli.CommonCli, unittest.TestCase):
         self.assertIs(s["passed"], False)
         self.assertIs(s["interrupted"], True)
         self.assertEqual(s["error"], "interrupted")
-        self.assertLess(s["steps"], 600000)
+        self.assertLess(s["steps"], 100000000)
         # No page that shows it as passed.
         if os.path.exists(os.path.join(out, "index.html")):
             self.assertNotIn("PASS", read_text(os.path.join(out, "index.html")))
@@ -339,7 +346,7 @@ class SimTool(common_cli.CommonCli, unittest.TestCase):
             lines.append(line)
             if " passed, " in line:
                 break
-        time.sleep(0.3)
+        time.sleep(0.1)  # report.py is starting (its Python and matplotlib take ~1 s to load)
         os.killpg(p.pid, signal.SIGINT)
         rest, stderr = p.communicate(timeout=60)
         self.assertEqual(p.returncode, 130, "".join(lines) + rest + stderr)
@@ -347,7 +354,9 @@ class SimTool(common_cli.CommonCli, unittest.TestCase):
         self.assertIn("interrupted", stderr)
 
     def test_a_second_invocation_on_the_same_out_is_refused(self):
-        sc = self.write("long.yaml", "name: long\nduration_s: 600\nvehicle: {speed_kmh: 30}\n"
+        # 1e5 s simulated: the first invocation is still running when the second starts.
+        sc = self.write("long.yaml", "name: long\nduration_s: 100000\nrecord_every: 1000\n"
+                                     "vehicle: {speed_kmh: 30}\n"
                                      "driver: [{type: hold, angle_rad: 0.2, duration_s: 1}]\n")
         ok = self.write("ok.yaml", SCENARIO.format(name="ok", op="above"))
         out = os.path.join(self.d, "out")
