@@ -31,6 +31,7 @@
 #include "tool_paths.h"
 #include "steerfeel/config/yaml_util.h"
 #include "realtime_pacer.h"
+#include "steerfeel/sim/record.h"
 #include "steerfeel/sim/runner.h"
 #include "steerfeel/sim/scenario.h"
 
@@ -129,18 +130,10 @@ std::string WriteRunsJson(const std::string& out, const std::vector<std::string>
     text += (i ? ", \"" : "\"") + names[i] + "\"";  // names are [A-Za-z0-9_.-] only
   }
   text += "]}\n";
-  const std::string path = out + "/runs.json", tmp = path + ".partial";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) return tmp + ": cannot create (" + std::strerror(errno) + ")";
-  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !wrote) {
-    std::remove(tmp.c_str());
-    return path + ": write failed";
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    std::remove(tmp.c_str());
-    return path + ": cannot rename into place (" + std::strerror(e) + ")";
+  try {
+    steerfeel::sim::WriteFileAtomically(out + "/runs.json", text);
+  } catch (const std::exception& e) {
+    return e.what();
   }
   return "";
 }

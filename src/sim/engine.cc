@@ -24,14 +24,6 @@ control::ControllerParams ControllerParamsOf(const Scenario& sc) {
   return p;
 }
 
-// `value` as a whole multiple of `unit`, or -1 if it is not one (to 1e-9 relative).
-long long WholeMultiple(double value, double unit) {
-  const double n = value / unit;
-  const double r = std::round(n);
-  if (!(r >= 0) || std::abs(n - r) > 1e-9 * std::max(1.0, r)) return -1;
-  return static_cast<long long>(r);
-}
-
 struct NamedState {
   const char* name;
   double value;

@@ -222,6 +222,21 @@ void CsvSink::Close() {
   }
 }
 
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  const std::string partial = path + ".partial";
+  auto fail = [&](const std::string& what, int e) {
+    std::remove(partial.c_str());
+    throw std::runtime_error(path + ": cannot write (" + what + ": " + std::strerror(e) + ")");
+  };
+  std::FILE* f = std::fopen(partial.c_str(), "wb");
+  if (!f) fail(partial, errno);
+  int e = 0;
+  if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0) e = errno;
+  if (std::fclose(f) != 0 && e == 0) e = errno;
+  if (e != 0) fail(partial, e);
+  if (std::rename(partial.c_str(), path.c_str()) != 0) fail("renaming " + partial, errno);
+}
+
 Recording ReadRecordCsv(const std::string& path) {
   config::CheckRegularFile(path);  // not a folder, a device or a FIFO (ConfigError: runtime_error)
   std::ifstream f(path);

@@ -37,30 +37,19 @@ class CurveSpan final : public RecordSink {
     std::set<long> speeds = speeds_dkmh_;
     if (speeds.size() > 6) speeds = {*speeds.begin(), *speeds.rbegin()};
     const double lo = lo_ - 0.5, hi = hi_ + 0.5;
-    const std::string partial = path + ".partial";
-    {
-      std::ofstream f(partial);
-      if (!f) throw std::runtime_error(partial + ": cannot create");
-      f << "speed_kmh,angle_rad,rate_rads,torque_Nm\n";
-      const int n = 400;
-      char b[96];
-      for (long sp : speeds) {
-        const double v_kmh = sp / 10.0;
-        for (int i = 0; i <= n; ++i) {
-          const double x = lo + (hi - lo) * i / n;
-          const feel::FeelOutput o =
-              feel::EvaluateStaticPoint(sc.feel, x, 0.0, v_kmh / 3.6, sc.dt_s);
-          std::snprintf(b, sizeof b, "%.4g,%.8g,0,%.8g\n", v_kmh, x, o.torque_request_Nm);
-          f << b;
-        }
-      }
-      f.close();
-      if (!f) {
-        std::filesystem::remove(partial);
-        throw std::runtime_error(path + ": write failed");
+    std::string text = "speed_kmh,angle_rad,rate_rads,torque_Nm\n";
+    const int n = 400;
+    char b[96];
+    for (long sp : speeds) {
+      const double v_kmh = sp / 10.0;
+      for (int i = 0; i <= n; ++i) {
+        const double x = lo + (hi - lo) * i / n;
+        const feel::FeelOutput o = feel::EvaluateStaticPoint(sc.feel, x, 0.0, v_kmh / 3.6, sc.dt_s);
+        std::snprintf(b, sizeof b, "%.4g,%.8g,0,%.8g\n", v_kmh, x, o.torque_request_Nm);
+        text += b;
       }
     }
-    std::filesystem::rename(partial, path);
+    WriteFileAtomically(path, text);
   }
 
  private:
@@ -69,25 +58,6 @@ class CurveSpan final : public RecordSink {
   std::set<long> speeds_dkmh_;
   double lo_ = 0.0, hi_ = 0.0;
 };
-
-// Writes `text` to PATH.partial, checks every step, renames it to PATH.
-void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string partial = path + ".partial";
-  std::FILE* f = std::fopen(partial.c_str(), "wb");
-  if (!f) throw std::runtime_error(partial + ": cannot create (" + std::strerror(errno) + ")");
-  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  const int e = errno;
-  const bool closed = std::fclose(f) == 0;
-  if (!wrote || !closed) {
-    std::remove(partial.c_str());
-    throw std::runtime_error(path + ": write failed (" + std::strerror(wrote ? errno : e) + ")");
-  }
-  if (std::rename(partial.c_str(), path.c_str()) != 0) {
-    const int re = errno;
-    std::remove(partial.c_str());
-    throw std::runtime_error(path + ": cannot rename into place (" + std::strerror(re) + ")");
-  }
-}
 
 // Feeds every record to the expectations and the standard metrics (single pass, O(1) memory).
 class ExpectationSink final : public RecordSink {

@@ -55,13 +55,6 @@ bool HasPath(const YAML::Node& root, std::initializer_list<std::string> keys) {
   return FindPath(root, keys).IsDefined();
 }
 
-// `value` is a whole multiple (0, 1, 2, ...) of `unit`, to 1e-9 relative.
-bool IsWholeMultiple(double value, double unit) {
-  const double n = value / unit;
-  const double r = std::round(n);
-  return std::isfinite(n) && r >= 0 && std::abs(n - r) <= 1e-9 * std::max(1.0, r);
-}
-
 std::string Text(double v) {
   std::ostringstream o;
   o << v;
@@ -277,6 +270,13 @@ Expectation ReadExpectation(MapReader& r) {
 
 }  // namespace
 
+long long WholeMultiple(double value, double unit) {
+  const double n = value / unit;
+  const double r = std::round(n);
+  if (!std::isfinite(n) || r < 0 || std::abs(n - r) > 1e-9 * std::max(1.0, r)) return -1;
+  return static_cast<long long>(r);
+}
+
 void ApplyOverride(YAML::Node& root, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
@@ -349,7 +349,7 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
   if (r.Has("controller_period_s")) {
     r.Read("controller_period_s", s.controller_period_s);
     if (!(s.controller_period_s > 0 && s.controller_period_s <= 1.0) ||
-        !IsWholeMultiple(s.controller_period_s, s.dt_s)) {
+        WholeMultiple(s.controller_period_s, s.dt_s) < 0) {
       r.Fail("controller_period_s", r.Child("controller_period_s"),
              "must be a whole multiple of dt_s (" + Text(s.dt_s) + " s), at most 1 s");
     }
@@ -358,7 +358,7 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
     MapReader l = r.Sub("link");
     l.Read("delay_s", s.link_delay_s);
     if (!(s.link_delay_s >= 0 && s.link_delay_s <= 10.0) ||
-        !IsWholeMultiple(s.link_delay_s, s.controller_period())) {
+        WholeMultiple(s.link_delay_s, s.controller_period()) < 0) {
       l.Fail("delay_s", l.Child("delay_s"),
              "must be a whole number of controller periods (" + Text(s.controller_period()) +
                  " s), from 0 to 10 s");

@@ -1,16 +1,12 @@
 #include "steerfeel/sim/summary.h"
 
-#include <unistd.h>
-
-#include <atomic>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "steerfeel/sim/record.h"
 #include "steerfeel/sim/runner.h"
 
 namespace steerfeel::sim {
@@ -36,8 +32,6 @@ Json Limit(const Expectation& e) {
   if (e.op == "near") return Format(e.value) + " ± " + Format(e.value2);
   return Number(e.value);
 }
-
-std::string Errno() { return std::strerror(errno); }
 
 }  // namespace
 
@@ -101,25 +95,7 @@ std::string SummaryJson(const Scenario& sc, const RunResult& r, const Provenance
 
 void WriteSummaryJson(const std::string& path, const Scenario& sc, const RunResult& r,
                       const Provenance& prov) {
-  const std::string text = SummaryJson(sc, r, prov);
-  // Unique beside the target (same file system, so the rename is atomic), also when several
-  // processes or threads write into one folder.
-  static std::atomic<unsigned> counter{0};
-  const std::string tmp =
-      path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
-  auto fail = [&](const std::string& why) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot write the summary (" + why + ")");
-  };
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) fail(tmp + ": " + Errno());
-  std::string error;
-  if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0) {
-    error = Errno();
-  }
-  if (std::fclose(f) != 0 && error.empty()) error = Errno();
-  if (!error.empty()) fail(tmp + ": " + error);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("renaming " + tmp + ": " + Errno());
+  WriteFileAtomically(path, SummaryJson(sc, r, prov));
 }
 
 }  // namespace steerfeel::sim

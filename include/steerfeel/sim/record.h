@@ -138,6 +138,11 @@ class CsvSink final : public RecordSink {
   std::thread writer_;
 };
 
+/// Writes `text` to PATH.partial, checks every write and the close, and renames it to PATH, so
+/// a PATH that exists is complete (summary.json, curve.csv, scenario.resolved.yaml, runs.json).
+/// @throws std::runtime_error "PATH: cannot write (...)"; nothing is left behind.
+void WriteFileAtomically(const std::string& path, const std::string& text);
+
 /// Appends one number as run.csv writes it (shortest text that reads back to the same
 /// double). Returns the characters written; `out` needs room for 32.
 std::size_t FormatNumber(double v, char* out);

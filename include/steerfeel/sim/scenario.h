@@ -108,6 +108,10 @@ inline constexpr const char* kRunNameRule =
     "since it names the run's folder under OUT";
 bool IsSafeRunName(const std::string& name);
 
+/// `value` as a whole multiple 0, 1, 2, ... of `unit` (to 1e-9 relative), or -1 if it is not one
+/// or not finite (the rates: controller period / dt_s, link delay / controller period).
+long long WholeMultiple(double value, double unit);
+
 /// Reads a scenario file; `overrides` are "dotted.key=value" pairs applied to the YAML before
 /// it is interpreted (the --set option of steerfeel-sim; the value is parsed as YAML).
 /// Parameter files named in the scenario are resolved relative to the scenario's folder.
