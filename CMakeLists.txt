@@ -38,7 +38,10 @@ find_package(nlohmann_json 3.11 CONFIG REQUIRED)  # summary.json (src/sim, used 
 find_package(CLI11 2.1 CONFIG REQUIRED)           # the apps' argument parser (apps/app_common.h)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE IMPORTED_TARGET ode)
+# LCM 1.3.1 (Debian) has no CMake package; its lcm.pc needs glib (libglib2.0-dev).
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 
+add_subdirectory(lcmtypes)
 add_subdirectory(src)
 add_subdirectory(apps)
 
