@@ -109,6 +109,12 @@ control::SensorFrame PlantSide::Sense(double t_s, std::uint64_t sequence) const 
   f.pinion_rate_rads = rig.pinion_rate_rads;
   f.vehicle_speed_mps = vehicle_->output().speed_mps;  // measured: the end of the last tick
   f.zero_torque_shift_rad = sc_.zero_torque_shift_rad(t_s);
+  const plant::VehicleOutput& v = vehicle_->output();
+  f.lat_accel_mps2 = v.lat_accel_mps2;
+  f.yaw_rate_rads = v.yaw_rate_rads;
+  f.road_wheel_angle_rad = v.road_wheel_angle_rad;
+  f.friction_estimate = sc_.vehicle.friction_coefficient;  // the road's: a perfect estimate
+  f.stationary = std::abs(v.speed_mps) < control::kStationarySpeed_mps;
   return f;
 }
 
@@ -262,8 +268,9 @@ void Simulation::ControllerTick(double t) {
   // Plant side: sample and send.
   link_->SendFrame(plant_.Sense(t, ++frames_sent_));
 
-  // Controller side: answer what arrives.
-  if (const auto frame = link_->ReceiveFrame()) {
+  // Controller side: answer what arrives (a remote controller answers on its own).
+  if (link_->remote_controller()) {
+  } else if (const auto frame = link_->ReceiveFrame()) {
     frame_seen_ = true;
     const control::ActuatorCommand cmd = controller_.Step(*frame, sc_.controller_period());
     if (cmd.status & control::kCommandFeelFault) h |= kHealthFeelFault;
@@ -280,8 +287,15 @@ void Simulation::ControllerTick(double t) {
     if (cmd->sequence <= last_command_sequence_) h |= kHealthLinkStale;
     last_command_sequence_ = std::max(last_command_sequence_, cmd->sequence);
     // With N periods each way, the command due now answers frame (sent - 2N).
-    const std::uint64_t expected = frames_sent_ - 2 * static_cast<std::uint64_t>(delay_periods_);
+    const std::uint64_t expected = frames_sent_ - 2 * static_cast<std::uint64_t>(delay_periods_) -
+                                   static_cast<std::uint64_t>(link_->allowed_lag_periods());
     if (cmd->answers_sequence < expected) h |= kHealthLinkLate;
+    if (link_->remote_controller()) {
+      // The remote controller's own view, as the local path takes it from its command.
+      if (cmd->status & control::kCommandFeelFault) h |= kHealthFeelFault;
+      if (cmd->status & control::kCommandFeelLimited) h |= kHealthFeelLimited;
+      if (cmd->status & control::kCommandStaleFrame) h |= kHealthLinkStale;
+    }
     // Never pass a non-finite value to an actuator: such a command is not applied (the plant
     // holds the last good one) and is a fault.
     if (std::isfinite(cmd->torque_ref_Nm) && std::isfinite(cmd->pinion_reference_rad)) {
@@ -311,7 +325,8 @@ void Simulation::Record(double t, std::uint32_t health_word) {
   if (!record_in_memory_ && sinks_.empty()) return;
   const plant::RigOutput& rig = plant_.rig();
   const plant::VehicleOutput& veh = plant_.vehicle();
-  const feel::FeelOutput& fo = controller_.feel_output();
+  const feel::FeelOutput& fo =
+      link_->remote_controller() ? link_->remote_feel_output() : controller_.feel_output();
   double row[kColumnCount];
   row[kTime] = t + sc_.dt_s;
   row[kSpeed] = veh.speed_mps;

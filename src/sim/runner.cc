@@ -126,6 +126,11 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
       pacer = opt.make_pacer(sc.controller_period());
       so.pacer = pacer.get();
     }
+    std::unique_ptr<Link> link;
+    if (opt.make_link) {
+      link = opt.make_link(sc);
+      so.link = link.get();
+    }
     Simulation sim(sc, so);
     ExpectationSet checks(sc.expect, StandardMetricExpressions());
     ExpectationSink check_sink(checks);
@@ -155,6 +160,9 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
         break;
       }
       sim.Step();
+      if (link && sim.steps_done() % kStopCheckTicks == 0) {
+        if (std::string why = link->error(); !why.empty()) throw std::runtime_error(why);
+      }
       if (opt.progress && sim.steps_done() % every == 0) {
         opt.progress(static_cast<double>(sim.steps_done()) / sim.steps_total());
       }
@@ -165,6 +173,10 @@ RunResult RunScenario(const Scenario& sc, const std::string& out_root, const Run
       r.steps = sim.steps_done();
       r.wall_time_s = opt.wall_clock ? opt.wall_clock() - t0 : 0.0;
       throw std::runtime_error("interrupted");
+    }
+    if (link) {
+      if (std::string why = link->error(); !why.empty()) throw std::runtime_error(why);
+      r.link_stats = link->Stats();
     }
     if (csv) csv->Close();
     r.wall_time_s = opt.wall_clock ? opt.wall_clock() - t0 : 0.0;

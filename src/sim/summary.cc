@@ -55,6 +55,7 @@ std::string SummaryJson(const Scenario& sc, const RunResult& r, const Provenance
   j["health"] = std::move(health);
   j["link"] = Json{{"delay_s", Number(sc.link_delay_s)},
                    {"controller_period_s", Number(sc.controller_period())}};
+  for (const auto& [name, value] : r.link_stats) j["link"][name] = Number(value);
   if (!r.pacer_stats.empty()) {
     Json pacer = Json::object();
     for (const auto& [name, value] : r.pacer_stats) pacer[name] = Number(value);

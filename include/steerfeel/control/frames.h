@@ -26,7 +26,17 @@ struct SensorFrame {
   // Vehicle.
   double vehicle_speed_mps = 0.0;   // longitudinal speed (sign: + forward)
   double zero_torque_shift_rad = 0.0;  // oversteer displacement of the zero-torque position
+  // Vehicle, for monitoring and the LCM vehicle state (the controller does not read these).
+  double lat_accel_mps2 = 0.0;        // + to the left
+  double yaw_rate_rads = 0.0;         // + counter-clockwise seen from above
+  double road_wheel_angle_rad = 0.0;  // front road-wheel angle, + left
+  double friction_estimate = 1.0;     // tyre-road mu the car estimates
+  bool stationary = false;            // |vehicle_speed_mps| < kStationarySpeed_mps
 };
+
+/// Below this speed the vehicle state says "stationary" (monitoring only; the generator has
+/// its own zero-speed blend).
+inline constexpr double kStationarySpeed_mps = 0.05;
 
 /// Status bits of ActuatorCommand::status (the controller's own view).
 enum CommandStatus : std::uint32_t {

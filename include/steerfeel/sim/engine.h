@@ -118,7 +118,10 @@ class Simulation {
   std::int64_t rows_total() const;
 
   const Recording& recording() const { return rec_; }
-  const feel::FeelOutput& feel_output() const { return controller_.feel_output(); }
+  const feel::FeelOutput& feel_output() const {
+    return link_->remote_controller() ? link_->remote_feel_output() : controller_.feel_output();
+  }
+  const Link& link() const { return *link_; }
   const plant::RigOutput& rig_output() const { return plant_.rig(); }
   const plant::VehicleOutput& vehicle_output() const { return plant_.vehicle(); }
   const HealthMonitor& health() const { return health_; }

@@ -10,9 +10,12 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "steerfeel/control/frames.h"
+#include "steerfeel/feel/feel_model.h"
 
 namespace steerfeel::sim {
 
@@ -25,6 +28,25 @@ class Link {
   /// Controller side: receive the frame that arrives now, if any; send its answer.
   virtual std::optional<control::SensorFrame> ReceiveFrame() = 0;
   virtual void SendCommand(const control::ActuatorCommand& cmd) = 0;
+
+  // A link whose controller runs elsewhere (another process over LCM) says so here.
+  /// The controller is remote: the loop does not call ReceiveFrame()/SendCommand(); the
+  /// generator's output of the command last received comes from remote_feel_output().
+  virtual bool remote_controller() const { return false; }
+  /// The remote generator's output that came with the last command received.
+  virtual const feel::FeelOutput& remote_feel_output() const { return no_feel_output_; }
+  /// Commands answering frames this many periods older than the newest frame are on time
+  /// (besides the link's own delay): 0 for the in-process link and lockstep, 1 for a remote
+  /// controller in real time, whose answer may cross the next controller tick.
+  virtual int allowed_lag_periods() const { return 0; }
+  /// Set when the link can no longer carry the loop (the peer is gone in lockstep): the run
+  /// ends with this error.
+  virtual std::string error() const { return {}; }
+  /// The link's own figures for summary.json (counters, latency), name -> value.
+  virtual std::vector<std::pair<std::string, double>> Stats() const { return {}; }
+
+ private:
+  feel::FeelOutput no_feel_output_;
 };
 
 /// A fixed delay of `periods` sends: what is pushed in the k-th Push() comes out of the

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "steerfeel/sim/link.h"
 #include "steerfeel/sim/metrics.h"
 #include "steerfeel/sim/pacer.h"
 #include "steerfeel/sim/scenario.h"
@@ -42,6 +43,8 @@ struct RunResult {
   std::string fault;
   /// The pacer's figures (real time: overruns, period error p50/p99/max), name -> value.
   std::vector<std::pair<std::string, double>> pacer_stats;
+  /// The link's figures (Link::Stats()), name -> value.
+  std::vector<std::pair<std::string, double>> link_stats;
 };
 
 struct RunOptions {
@@ -58,6 +61,10 @@ struct RunOptions {
   /// ends as interrupted.
   /// Set by the caller (e.g. the app's signal handler); the library installs no handler.
   const std::atomic<bool>* stop = nullptr;
+  /// Makes the link for a run of this scenario (e.g. the LCM link of steerfeel-plant-node, or
+  /// a logging wrapper); unset: the in-process link with the scenario's delay. The link's
+  /// error() ends the run; its Stats() go to summary.json's "link".
+  std::function<std::unique_ptr<Link>(const Scenario&)> make_link;
 };
 
 inline constexpr long long kStopCheckTicks = 256;
