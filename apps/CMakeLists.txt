@@ -24,3 +24,6 @@ endfunction()
 
 steerfeel_add_app(steerfeel-curve steerfeel_curve.cc steerfeel_feel steerfeel_config)
 steerfeel_add_app(steerfeel-sim steerfeel_sim.cc steerfeel_sim steerfeel_realtime Threads::Threads)
+# LCM nodes (src/lcm): the controller and the plant side as processes.
+steerfeel_add_app(steerfeel-feel-node steerfeel_feel_node.cc steerfeel_lcm steerfeel_config)
+steerfeel_add_app(steerfeel-plant-node steerfeel_plant_node.cc steerfeel_lcm steerfeel_realtime)

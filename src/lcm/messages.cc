@@ -6,7 +6,7 @@ namespace steerfeel::lcmio {
 
 static_assert(feel::kFeatureCount == 18, "lcmtypes/feel_debug_t.lcm: contribution_Nm[18]");
 
-rig_state_t ToRigState(const control::SensorFrame& f, std::uint32_t health, bool lockstep) {
+rig_state_t ToRigState(const control::SensorFrame& f, bool lockstep) {
   rig_state_t m{};
   m.time_s = f.time_s;
   m.sequence = static_cast<std::int64_t>(f.sequence);
@@ -15,7 +15,7 @@ rig_state_t ToRigState(const control::SensorFrame& f, std::uint32_t health, bool
   m.estimated_torque_Nm = f.estimated_torque_Nm;
   m.pinion_angle_rad = f.pinion_angle_rad;
   m.pinion_rate_rads = f.pinion_rate_rads;
-  m.health = static_cast<std::int32_t>(health);
+  m.health = static_cast<std::int32_t>(f.plant_health);
   m.pacing = lockstep ? rig_state_t::PACING_LOCKSTEP : rig_state_t::PACING_REALTIME;
   return m;
 }
@@ -71,6 +71,7 @@ control::SensorFrame ToSensorFrame(const rig_state_t& rig, const vehicle_state_t
   f.estimated_torque_Nm = rig.estimated_torque_Nm;
   f.pinion_angle_rad = rig.pinion_angle_rad;
   f.pinion_rate_rads = rig.pinion_rate_rads;
+  f.plant_health = static_cast<std::uint32_t>(rig.health);
   f.vehicle_speed_mps = veh.speed_mps;
   f.zero_torque_shift_rad = veh.zero_torque_shift_rad;
   f.lat_accel_mps2 = veh.lat_accel_mps2;

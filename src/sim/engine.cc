@@ -115,6 +115,7 @@ control::SensorFrame PlantSide::Sense(double t_s, std::uint64_t sequence) const 
   f.road_wheel_angle_rad = v.road_wheel_angle_rad;
   f.friction_estimate = sc_.vehicle.friction_coefficient;  // the road's: a perfect estimate
   f.stationary = std::abs(v.speed_mps) < control::kStationarySpeed_mps;
+  f.plant_health = health_;
   return f;
 }
 
@@ -284,6 +285,7 @@ void Simulation::ControllerTick(double t) {
   // Plant side: take the command that arrives now; hold the last one otherwise.
   if (const auto cmd = link_->ReceiveCommand()) {
     command_seen_ = true;
+    ticks_without_command_ = 0;
     if (cmd->sequence <= last_command_sequence_) h |= kHealthLinkStale;
     last_command_sequence_ = std::max(last_command_sequence_, cmd->sequence);
     // With N periods each way, the command due now answers frame (sent - 2N).
@@ -303,7 +305,9 @@ void Simulation::ControllerTick(double t) {
     } else {
       h |= kHealthCommandInvalid;
     }
-  } else if (command_seen_) {
+  } else if (command_seen_ && ++ticks_without_command_ > link_->allowed_lag_periods()) {
+    // Holding the last command is allowed for the link's lag (one period in real time over
+    // LCM), not longer.
     h |= kHealthLinkMissing;
   }
   if (!command_seen_) h |= kHealthLinkStartup;

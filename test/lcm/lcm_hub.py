@@ -17,12 +17,21 @@ def free_port():
 
 
 class LcmHub:
-    def __init__(self, lcm_jar, java="java", start_timeout_s=30.0):
+    def __init__(self, lcm_jar, java="java", start_timeout_s=30.0, nodelay_so=None):
+        """nodelay_so: the LD_PRELOAD shim giving the hub TCP_NODELAY (tools/lcm-hub says why);
+        default $STEERFEEL_TCP_NODELAY_SO; None or "" runs the hub as Debian ships it."""
         if not lcm_jar or not os.path.exists(lcm_jar):
             raise RuntimeError(f"lcm.jar not found ({lcm_jar!r}): install liblcm-java")
         self.lcm_jar, self.java, self.start_timeout_s = lcm_jar, java, start_timeout_s
         self.proc = None
         self.port = None
+        if nodelay_so is None:
+            nodelay_so = os.environ.get("STEERFEEL_TCP_NODELAY_SO", "")
+        self.env = dict(os.environ)
+        if nodelay_so:
+            if not os.path.exists(nodelay_so):
+                raise RuntimeError(f"{nodelay_so}: the TCP_NODELAY shim is missing (build it)")
+            self.env["LD_PRELOAD"] = nodelay_so
 
     @property
     def url(self):
@@ -34,7 +43,7 @@ class LcmHub:
             self.port = free_port()
             self.proc = subprocess.Popen(
                 [self.java, "-cp", self.lcm_jar, "lcm.lcm.TCPService", str(self.port)],
-                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=self.env)
             deadline = time.monotonic() + self.start_timeout_s
             while time.monotonic() < deadline:
                 if self.proc.poll() is not None:
@@ -56,8 +65,6 @@ class LcmHub:
                 except subprocess.TimeoutExpired:
                     self.proc.kill()
                     self.proc.wait()
-            if self.proc.stderr:
-                self.proc.stderr.close()
             self.proc = None
 
     def __enter__(self):

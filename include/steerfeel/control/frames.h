@@ -32,6 +32,7 @@ struct SensorFrame {
   double road_wheel_angle_rad = 0.0;  // front road-wheel angle, + left
   double friction_estimate = 1.0;     // tyre-road mu the car estimates
   bool stationary = false;            // |vehicle_speed_mps| < kStationarySpeed_mps
+  std::uint32_t plant_health = 0;     // the plant's health bits of its last step (sim/health.h)
 };
 
 /// Below this speed the vehicle state says "stationary" (monitoring only; the generator has

@@ -27,7 +27,8 @@ inline constexpr const char* kFeelDebugChannel = "STEERFEEL_FEEL_DEBUG";
 inline constexpr const char* kStatusChannel = "STEERFEEL_STATUS";
 
 // --- frames -> messages --------------------------------------------------------------------
-rig_state_t ToRigState(const control::SensorFrame& f, std::uint32_t health, bool lockstep);
+/// `lockstep`: the publisher waits for every answer (rig_state_t::PACING_LOCKSTEP).
+rig_state_t ToRigState(const control::SensorFrame& f, bool lockstep);
 vehicle_state_t ToVehicleState(const control::SensorFrame& f);
 feedback_cmd_t ToCommandMessage(const control::ActuatorCommand& c);
 feel_debug_t ToFeelDebug(const feel::FeelOutput& o, double time_s, std::uint64_t answers_sequence);

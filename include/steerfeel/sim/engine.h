@@ -154,6 +154,7 @@ class Simulation {
   std::uint64_t frames_sent_ = 0;
   std::uint64_t last_command_sequence_ = 0;
   bool frame_seen_ = false, command_seen_ = false;
+  int ticks_without_command_ = 0;
   std::uint32_t tick_health_ = 0;  // controller-tick bits, held until the next controller tick
   HealthMonitor health_;
   std::int64_t step_ = 0;

@@ -1,0 +1,186 @@
+// steerfeel-plant-node: the driver, rig, vehicle and road of a scenario, with the controller
+// behind LCM (steerfeel-feel-node). Writes OUT/NAME/ exactly as steerfeel-sim does (run.csv,
+// curve.csv, summary.json with the expectations and the link's figures, scenario.resolved.yaml,
+// plots) and OUT/runs.json.
+//
+//   steerfeel-plant-node SCENARIO -o OUT --lcm-url URL (--lockstep | --realtime)
+//       [--set k=v]... [--no-plots] [--lcm-log FILE] [--answer-timeout-s S]
+//
+// --lockstep: each tick's states are answered before the plant steps on, so the run is bitwise
+// the run of steerfeel-sim. --realtime: the real-time pacer (clock_nanosleep); each tick waits
+// at most --answer-budget-s for its answer, else the newest command is held (one period of
+// lag allowed); jitter, overruns, late answers and the latency go to summary.json.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "app_common.h"
+#include "realtime_pacer.h"
+#include "tool_paths.h"
+#include "steerfeel/lcm/event_log.h"
+#include "steerfeel/lcm/plant_link.h"
+#include "steerfeel/sim/record.h"
+#include "steerfeel/sim/runner.h"
+#include "steerfeel/sim/scenario.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void OnStop(int sig) {
+  if (g_signal == 0) g_signal = sig;
+  g_stop.store(true);
+}
+
+double WallSeconds() {
+  using clock = std::chrono::steady_clock;
+  return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace steerfeel;
+  apps::App app("steerfeel-plant-node",
+                "Runs a scenario's driver, rig, vehicle and road with the controller behind LCM\n"
+                "(steerfeel-feel-node); writes OUT/NAME/ as steerfeel-sim does.");
+  std::string file, out, url, log_file;
+  std::vector<std::string> overrides;
+  bool lockstep = false, realtime = false, no_plots = false;
+  lcmio::PlantLinkOptions lo;
+  CLI::App& cli = app.cli();
+  cli.add_option("SCENARIO", file, "scenario file")->required();
+  cli.add_option("-o,--out", out, "output folder (created if missing)")->type_name("OUT")->required();
+  cli.add_option("--lcm-url", url, "LCM provider, e.g. tcpq://127.0.0.1:7700")->type_name("URL")->required();
+  auto* ls = cli.add_flag("--lockstep", lockstep, "wait for each answer: deterministic, bitwise steerfeel-sim");
+  auto* rt = cli.add_flag("--realtime", realtime, "pace in real time; late answers are held and counted");
+  ls->excludes(rt);
+  cli.add_option("--set", overrides, "override a scenario field (dotted path, value in YAML)")
+      ->type_name("KEY=VALUE")->take_all();
+  cli.add_flag("--no-plots", no_plots, "skip the PNG plots and index.html");
+  cli.add_option("--lcm-log", log_file, "write every message sent and received as an LCM log")
+      ->type_name("FILE");
+  cli.add_option("--answer-timeout-s", lo.answer_timeout_s,
+                 "lockstep: the run fails when one answer takes longer (default 5)")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--startup-timeout-s", lo.startup_timeout_s,
+                 "the first answer may take this long (default 30)")->check(CLI::PositiveNumber);
+  cli.add_option("--answer-budget-s", lo.answer_budget_s,
+                 "real time: wait this long for a tick's answer (default 0.0005)")
+      ->check(CLI::NonNegativeNumber);
+  cli.footer("Exit status: 0 the run passed or had no expectations, 1 it failed (an expectation,\n"
+             "a fault, the feel node did not answer, the report), 2 bad usage or a bad scenario\n"
+             "file, 130/143 stopped by SIGINT/SIGTERM.");
+  if (auto rc = app.Parse(argc, argv)) return *rc;
+  if (lockstep == realtime) app.UsageError("give --lockstep or --realtime");
+  lo.lockstep = lockstep;
+
+  sim::Scenario sc;
+  try {
+    sc = sim::LoadScenario(file, overrides);
+    for (const auto& w : sc.warnings) std::fprintf(stderr, "steerfeel-plant-node: warning: %s\n", w.c_str());
+  } catch (const std::exception& e) {
+    app.Error(e.what());
+    return apps::kExitUsage;
+  }
+  if (lo.lockstep == false && lo.answer_budget_s >= sc.controller_period()) {
+    app.UsageError("--answer-budget-s " + std::to_string(lo.answer_budget_s) +
+                   ": must be below the controller period " + std::to_string(sc.controller_period()) + " s");
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !std::filesystem::is_directory(out)) {
+    app.Error("-o " + out + ": cannot create the output folder");
+    return apps::kExitUsage;
+  }
+
+  ::lcm::LCM lcm(url);
+  if (!lcm.good()) {
+    app.Error("--lcm-url " + url + ": LCM could not start on this URL");
+    return apps::kExitFailed;
+  }
+  std::unique_ptr<lcmio::EventLogWriter> log;
+  try {
+    if (!log_file.empty()) log = std::make_unique<lcmio::EventLogWriter>(log_file);
+  } catch (const std::exception& e) {
+    app.Error(e.what());
+    return apps::kExitFailed;
+  }
+
+  struct sigaction sa {};
+  sa.sa_handler = OnStop;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  sim::RunOptions opt;
+  opt.wall_clock = WallSeconds;
+  opt.stop = &g_stop;
+  opt.provenance.command_line = apps::CommandLine(argc, argv);
+  opt.provenance.date = apps::UtcNowIso8601();
+  opt.provenance.host = apps::HostName();
+  opt.make_link = [&](const sim::Scenario&) -> std::unique_ptr<sim::Link> {
+    return std::make_unique<lcmio::LcmPlantLink>(lcm, lo, WallSeconds, log.get());
+  };
+  if (realtime) {
+    opt.make_pacer = [](double period_s) -> std::unique_ptr<sim::Pacer> {
+      return std::make_unique<apps::RealTimePacer>(period_s);
+    };
+  }
+  const bool tty = isatty(STDERR_FILENO);
+  opt.progress = [&](double f) {
+    if (tty) std::fprintf(stderr, "\r\033[K%s %3.0f%%", sc.name.c_str(), 100.0 * f);
+  };
+  const sim::RunResult r = sim::RunScenario(sc, out, opt);
+  if (tty) std::fprintf(stderr, "\r\033[K");
+  bool log_ok = true;
+  if (log) {
+    try {
+      if (r.error.empty()) {
+        log->Close();
+      } else {
+        log.reset();  // an unfinished run keeps no log
+      }
+    } catch (const std::exception& e) {
+      app.Error(e.what());
+      log_ok = false;
+    }
+  }
+  const char* verdict = !r.error.empty() ? "ERROR" : !r.passed ? "FAIL" : r.checked ? "PASS" : "NOCHECK";
+  std::string why = r.error;
+  for (const auto& x : r.expectations) {
+    if (!x.passed) why += (why.empty() ? "" : "; ") + x.expectation.name + " = " + std::to_string(x.value);
+  }
+  if (!r.fault.empty()) why += (why.empty() ? "" : "; ") + r.fault;
+  std::printf("%-40s %-7s (%.1f s simulated in %.2f s) %s\n", r.name.c_str(), verdict,
+              r.duration_s, r.wall_time_s, why.c_str());
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) return apps::kExitFailed;
+  if (const int sig = g_signal) {
+    app.Error(std::string("interrupted by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM"));
+    return 128 + sig;
+  }
+  try {
+    sim::WriteFileAtomically(out + "/runs.json", "{\"runs\": [\"" + sc.name + "\"]}\n");
+  } catch (const std::exception& e) {
+    app.Error(e.what());
+    return apps::kExitFailed;
+  }
+  if (!no_plots && r.error.empty()) {
+    const std::vector<std::string> cmd = {apps::Python(), apps::ToolsDir() + "/report.py", out, "--plots"};
+    std::string rwhy;
+    if (apps::RunProgram(cmd, /*quiet_stdout=*/true, &rwhy) != 0) {
+      app.Error("report failed (" + (rwhy.empty() ? cmd[1] : rwhy) + ")");
+      return apps::kExitFailed;
+    }
+  }
+  return r.passed && log_ok ? apps::kExitOk : apps::kExitFailed;
+}

@@ -1,0 +1,105 @@
+#pragma once
+// The plant side's link over LCM (steerfeel-plant-node): each controller tick publishes the
+// frame as STEERFEEL_VEHICLE_STATE then STEERFEEL_RIG_STATE and takes the feel node's
+// STEERFEEL_FEEDBACK_CMD (with the STEERFEEL_FEEL_DEBUG published before it).
+//
+//   lockstep:  waits for the command answering this tick's state, so the run is the same as
+//              in one process, bit for bit. An unanswered state is sent again every
+//              resend_period_s (over the TCP hub a subscription may reach the hub after the
+//              first messages); no answer within answer_timeout_s (startup_timeout_s for the
+//              first) ends the run with an error naming the wait.
+//   real time: waits at most answer_budget_s for this tick's answer; else the newest command
+//              that has arrived is used (it may answer the previous tick: allowed lag 1).
+//              No command at all within startup_timeout_s is an error.
+// Commands that do not decode, carry non-finite numbers, or answer a state never sent or one
+// older than an answer already taken are counted and dropped.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "steerfeel/lcm/event_log.h"
+#include "steerfeel/lcm/messages.h"
+#include "steerfeel/sim/link.h"
+
+namespace lcm {
+class LCM;
+class Subscription;
+struct ReceiveBuffer;
+}  // namespace lcm
+
+namespace steerfeel::lcmio {
+
+struct PlantLinkOptions {
+  bool lockstep = true;
+  double answer_timeout_s = 5.0;    // lockstep: longest wait for one answer [s]
+  double startup_timeout_s = 30.0;  // the first answer (the feel node may still start) [s]
+  double resend_period_s = 0.1;     // lockstep: resend an unanswered state this often [s]
+  double answer_budget_s = 0.0005;  // real time: wait for this tick's answer at most this [s]
+};
+
+struct PlantLinkCounters {
+  std::int64_t states_sent = 0;
+  std::int64_t resends = 0;
+  std::int64_t commands = 0;        // commands accepted
+  std::int64_t decode_errors = 0;   // on the command or debug channel
+  std::int64_t non_finite = 0;
+  std::int64_t unanswerable = 0;    // answers a state never sent
+  std::int64_t stale = 0;           // answers a state older than one already answered
+  std::int64_t late = 0;            // real time: this tick's answer missed the budget
+  std::int64_t watchdog = 0;        // commands flagged by the feel node's watchdog
+};
+
+class LcmPlantLink final : public sim::Link {
+ public:
+  /// @param clock wall-clock seconds (monotonic). @throws std::runtime_error if LCM is not usable.
+  LcmPlantLink(::lcm::LCM& lcm, const PlantLinkOptions& options, std::function<double()> clock,
+               EventLogWriter* log = nullptr);
+  ~LcmPlantLink() override;
+
+  void SendFrame(const control::SensorFrame& frame) override;
+  std::optional<control::ActuatorCommand> ReceiveCommand() override;
+  std::optional<control::SensorFrame> ReceiveFrame() override { return std::nullopt; }
+  void SendCommand(const control::ActuatorCommand&) override {}
+  bool remote_controller() const override { return true; }
+  const feel::FeelOutput& remote_feel_output() const override { return feel_; }
+  int allowed_lag_periods() const override { return opt_.lockstep ? 0 : 1; }
+  std::string error() const override { return error_; }
+  std::vector<std::pair<std::string, double>> Stats() const override;
+
+  const PlantLinkCounters& counters() const { return n_; }
+
+ private:
+  void OnCommand(const ::lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void OnDebug(const ::lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void PublishFrame(double now_s);
+  // Handles what arrives within wait_s; false if LCM's socket failed.
+  bool HandleFor(double wait_s);
+  void Log(const std::string& channel, const void* data, std::size_t size, double now_s);
+
+  ::lcm::LCM& lcm_;
+  PlantLinkOptions opt_;
+  std::function<double()> clock_;
+  EventLogWriter* log_;
+  std::vector<::lcm::Subscription*> subscriptions_;
+  PlantLinkCounters n_;
+  std::string error_;
+  int fd_ = -1;
+  std::string rig_bytes_, vehicle_bytes_, buf_;
+  std::uint64_t last_sent_ = 0;
+  double last_sent_at_s_ = 0.0;
+  double first_sent_at_s_ = -1.0;
+  std::uint64_t newest_answered_ = 0;  // newest state sequence a command answered
+  std::optional<control::ActuatorCommand> pending_;  // newest command not yet taken
+  feel::FeelOutput feel_;
+  feel_debug_t debug_{};
+  bool have_debug_ = false;
+  bool any_command_ = false;
+  std::vector<double> latencies_s_;     // state sent -> its command received (wall)
+  double latency_max_s_ = 0.0;
+};
+
+}  // namespace steerfeel::lcmio

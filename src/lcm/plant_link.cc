@@ -1,0 +1,198 @@
+#include "steerfeel/lcm/plant_link.h"
+
+#include <poll.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <lcm/lcm-cpp.hpp>
+#include <stdexcept>
+
+#include "steerfeel/lcm/socket.h"
+
+namespace steerfeel::lcmio {
+namespace {
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const std::size_t k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+constexpr std::size_t kMaxLatencySamples = 1u << 20;  // p50/p99 over the first 1 M answers
+
+}  // namespace
+
+LcmPlantLink::LcmPlantLink(::lcm::LCM& lcm, const PlantLinkOptions& options,
+                           std::function<double()> clock, EventLogWriter* log)
+    : lcm_(lcm), opt_(options), clock_(std::move(clock)), log_(log) {
+  if (!lcm_.good()) throw std::runtime_error("LCM is not usable (bad URL or no network)");
+  subscriptions_.push_back(lcm_.subscribe(kFeedbackCmdChannel, &LcmPlantLink::OnCommand, this));
+  subscriptions_.push_back(lcm_.subscribe(kFeelDebugChannel, &LcmPlantLink::OnDebug, this));
+  latencies_s_.reserve(1u << 16);
+  fd_ = TuneLcmSocket(lcm_);
+}
+
+LcmPlantLink::~LcmPlantLink() {
+  for (::lcm::Subscription* s : subscriptions_) lcm_.unsubscribe(s);
+}
+
+void LcmPlantLink::Log(const std::string& channel, const void* data, std::size_t size,
+                       double now_s) {
+  if (!log_) return;
+  try {
+    log_->Write(channel, std::llround(now_s * 1e6), data, size);
+  } catch (const std::exception& e) {
+    if (error_.empty()) error_ = e.what();
+  }
+}
+
+void LcmPlantLink::PublishFrame(double now_s) {
+  // The vehicle state first: the feel node answers the rig state with the latest one.
+  lcm_.publish(kVehicleStateChannel, vehicle_bytes_.data(),
+               static_cast<unsigned int>(vehicle_bytes_.size()));
+  lcm_.publish(kRigStateChannel, rig_bytes_.data(), static_cast<unsigned int>(rig_bytes_.size()));
+  Log(kVehicleStateChannel, vehicle_bytes_.data(), vehicle_bytes_.size(), now_s);
+  Log(kRigStateChannel, rig_bytes_.data(), rig_bytes_.size(), now_s);
+}
+
+void LcmPlantLink::SendFrame(const control::SensorFrame& frame) {
+  Encode(ToVehicleState(frame), &vehicle_bytes_);
+  Encode(ToRigState(frame, opt_.lockstep), &rig_bytes_);
+  last_sent_ = frame.sequence;
+  last_sent_at_s_ = clock_();
+  if (first_sent_at_s_ < 0) first_sent_at_s_ = last_sent_at_s_;
+  ++n_.states_sent;
+  PublishFrame(last_sent_at_s_);
+}
+
+void LcmPlantLink::OnDebug(const ::lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  Log(channel, rbuf->data, rbuf->data_size, clock_());
+  feel_debug_t m;
+  if (Decode(rbuf->data, rbuf->data_size, &m) != DecodeResult::kOk) {
+    ++n_.decode_errors;
+    return;
+  }
+  debug_ = m;
+  have_debug_ = true;
+}
+
+void LcmPlantLink::OnCommand(const ::lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  const double now = clock_();
+  Log(channel, rbuf->data, rbuf->data_size, now);
+  feedback_cmd_t m;
+  if (Decode(rbuf->data, rbuf->data_size, &m) != DecodeResult::kOk) {
+    ++n_.decode_errors;
+    return;
+  }
+  if (!AllFinite(m)) {  // never passed on to an actuator
+    ++n_.non_finite;
+    return;
+  }
+  if (m.answers_sequence == 0) {
+    // The feel node's watchdog (it lost our states): in real time it is the command to apply.
+    ++n_.watchdog;
+    if (opt_.lockstep) return;
+  } else if (m.answers_sequence < 0 || static_cast<std::uint64_t>(m.answers_sequence) > last_sent_) {
+    ++n_.unanswerable;
+    return;
+  } else if (static_cast<std::uint64_t>(m.answers_sequence) <= newest_answered_) {
+    ++n_.stale;  // e.g. the answer to a resent state, already taken
+    return;
+  } else {
+    newest_answered_ = static_cast<std::uint64_t>(m.answers_sequence);
+    if (newest_answered_ == last_sent_) {
+      const double latency = now - last_sent_at_s_;
+      if (latencies_s_.size() < kMaxLatencySamples) latencies_s_.push_back(latency);
+      latency_max_s_ = std::max(latency_max_s_, latency);
+    }
+  }
+  ++n_.commands;
+  any_command_ = true;
+  pending_ = ToCommand(m);
+  if (have_debug_ && debug_.answers_sequence == m.answers_sequence) feel_ = ToFeelOutput(debug_);
+}
+
+bool LcmPlantLink::HandleFor(double wait_s) {
+  wait_s = std::max(0.0, wait_s);
+  if (lcm_.getFileno() != fd_) fd_ = TuneLcmSocket(lcm_);  // reconnected
+  if (fd_ < 0) return false;  // tcpq: the hub is not reachable
+  pollfd p{fd_, POLLIN, 0};
+  timespec ts{static_cast<time_t>(wait_s), static_cast<long>((wait_s - std::floor(wait_s)) * 1e9)};
+  const int r = ppoll(&p, 1, &ts, nullptr);
+  if (r < 0) return errno == EINTR;
+  if (r == 0) return true;
+  if (p.revents & (POLLERR | POLLHUP | POLLNVAL)) return false;
+  return lcm_.handle() == 0;
+}
+
+std::optional<control::ActuatorCommand> LcmPlantLink::ReceiveCommand() {
+  if (!error_.empty()) return std::nullopt;
+  auto answered = [&] { return pending_ && pending_->answers_sequence == last_sent_; };
+  const double start = clock_();
+  if (opt_.lockstep) {
+    const double limit = any_command_ ? opt_.answer_timeout_s : opt_.startup_timeout_s;
+    double next_resend = start + opt_.resend_period_s;
+    while (!answered()) {
+      const double now = clock_();
+      if (now - start > limit) {
+        error_ = "lockstep: no answer from the feel node to state " + std::to_string(last_sent_) +
+                 " within " + std::to_string(limit) + " s (is steerfeel-feel-node running on the "
+                 "same LCM URL?)";
+        return std::nullopt;
+      }
+      if (now >= next_resend) {
+        PublishFrame(now);
+        ++n_.resends;
+        next_resend = now + opt_.resend_period_s;
+      }
+      if (!HandleFor(std::min(next_resend, start + limit) - now)) {
+        error_ = "LCM: the connection failed while waiting for the feel node";
+        return std::nullopt;
+      }
+    }
+  } else {
+    const double deadline = start + opt_.answer_budget_s;
+    for (double now = start; !answered() && now < deadline; now = clock_()) {
+      if (!HandleFor(deadline - now)) {
+        error_ = "LCM: the connection failed while waiting for the feel node";
+        return std::nullopt;
+      }
+    }
+    if (!HandleFor(0.0)) {
+      error_ = "LCM: the connection failed while waiting for the feel node";
+      return std::nullopt;
+    }
+    if (!answered() && any_command_) ++n_.late;
+    if (!any_command_ && clock_() - first_sent_at_s_ > opt_.startup_timeout_s) {
+      error_ = "real time: no command from the feel node within " +
+               std::to_string(opt_.startup_timeout_s) + " s (is steerfeel-feel-node running on "
+               "the same LCM URL?)";
+    }
+  }
+  std::optional<control::ActuatorCommand> c = pending_;
+  pending_.reset();
+  return c;
+}
+
+std::vector<std::pair<std::string, double>> LcmPlantLink::Stats() const {
+  return {
+      {"transport", 1.0},  // 1: LCM (0 would be in-process; summary readers key on it)
+      {"lockstep", opt_.lockstep ? 1.0 : 0.0},
+      {"states_sent", static_cast<double>(n_.states_sent)},
+      {"resends", static_cast<double>(n_.resends)},
+      {"commands", static_cast<double>(n_.commands)},
+      {"decode_errors", static_cast<double>(n_.decode_errors)},
+      {"non_finite", static_cast<double>(n_.non_finite)},
+      {"unanswerable", static_cast<double>(n_.unanswerable)},
+      {"stale", static_cast<double>(n_.stale)},
+      {"late", static_cast<double>(n_.late)},
+      {"watchdog", static_cast<double>(n_.watchdog)},
+      {"latency_p50_s", Percentile(latencies_s_, 0.50)},
+      {"latency_p99_s", Percentile(latencies_s_, 0.99)},
+      {"latency_max_s", latency_max_s_},
+  };
+}
+
+}  // namespace steerfeel::lcmio
