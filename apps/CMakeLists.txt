@@ -24,3 +24,4 @@ endfunction()
 
 steerfeel_add_app(steerfeel-curve steerfeel_curve.cc steerfeel_feel steerfeel_config)
 steerfeel_add_app(steerfeel-sim steerfeel_sim.cc steerfeel_sim steerfeel_realtime Threads::Threads)
+steerfeel_add_app(steerfeel-spy steerfeel_spy.cc steerfeel_lcm)
