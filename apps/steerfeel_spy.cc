@@ -46,7 +46,8 @@
 // latencies %.6f); strings are in double quotes with \" \\ and \xHH escapes.
 //
 // Exit status: 0 after --duration-s or SIGINT/SIGTERM (after a last report), 1 when LCM cannot
-// be opened or fails or stdout cannot be written, 2 bad usage.
+// be opened (unknown provider, tcpq hub not reachable) or fails or stdout cannot be written,
+// 2 bad usage (no URL at all included).
 #include <poll.h>
 #include <signal.h>
 #include <unistd.h>
@@ -388,7 +389,7 @@ bool Print(Spy& spy, double t_s, bool terminal, const std::string& url) {
   const auto lines = spy.Report(t_s);
   if (terminal) {
     char head[64];
-    std::snprintf(head, sizeof head, "  t=%.1f s  (Ctrl-C quits)\n", t_s);
+    std::snprintf(head, sizeof head, "  t=%.2f s  (Ctrl-C quits)\n", t_s);
     out = "\x1b[H\x1b[2J" "steerfeel-spy  " + url + head;
     for (const auto& [stats, values] : lines) out += "\n" + stats + "\n    " + values + "\n";
   } else {
