@@ -164,7 +164,7 @@ struct Window {
 };
 
 struct Channel {
-  const char* name;
+  const char* name = nullptr;
   std::int64_t count = 0;
   std::int64_t decode_errors = 0;
   Window window;
