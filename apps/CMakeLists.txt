@@ -27,3 +27,4 @@ steerfeel_add_app(steerfeel-sim steerfeel_sim.cc steerfeel_sim steerfeel_realtim
 # LCM nodes (src/lcm): the controller and the plant side as processes.
 steerfeel_add_app(steerfeel-feel-node steerfeel_feel_node.cc steerfeel_lcm steerfeel_config)
 steerfeel_add_app(steerfeel-plant-node steerfeel_plant_node.cc steerfeel_lcm steerfeel_realtime)
+steerfeel_add_app(steerfeel-spy steerfeel_spy.cc steerfeel_lcm)
