@@ -62,6 +62,9 @@ class EventLogReader {
   /// The next event, or nothing at the end of the file. @throws std::runtime_error naming
   /// the file and byte offset for a bad sync word or a truncated event.
   std::optional<LogEvent> Next();
+  /// Byte offset of the next event (after Next() returned one: just past it).
+  long long offset() const { return offset_; }
+  const std::string& path() const { return path_; }
 
  private:
   std::string path_;
