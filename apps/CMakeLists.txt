@@ -23,4 +23,5 @@ function(steerfeel_add_app name source)
 endfunction()
 
 steerfeel_add_app(steerfeel-curve steerfeel_curve.cc steerfeel_feel steerfeel_config)
-steerfeel_add_app(steerfeel-sim steerfeel_sim.cc steerfeel_sim steerfeel_realtime Threads::Threads)
+steerfeel_add_app(steerfeel-sim steerfeel_sim.cc steerfeel_sim steerfeel_lcm steerfeel_realtime
+                  Threads::Threads)

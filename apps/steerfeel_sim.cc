@@ -2,10 +2,14 @@
 // OUT/NAME/{run.csv,curve.csv,summary.json,*.png} and OUT/index.html.
 //
 //   steerfeel-sim FILE_OR_DIR... -o OUT [--set key=value]... [--jobs N] [--no-plots] [--realtime]
+//                 [--lcm-log FILE]
 //
 // OUT belongs to one invocation at a time (flock on OUT/.steerfeel.lock); OUT/runs.json lists
 // the run folders of the last invocation; a run's folder is cleared of steerfeel's files before
 // it is rewritten; SIGINT/SIGTERM stop the runs cleanly (exit 130/143, runs "interrupted").
+// --lcm-log (one scenario only) records the frames and commands the plant side exchanges as an
+// LCM event log (lcmio::LoggingLink around the in-process link); the log is renamed into place
+// only when the run ran to its end (a run that errs or is interrupted leaves none).
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -31,6 +35,8 @@
 #include "tool_paths.h"
 #include "steerfeel/config/yaml_util.h"
 #include "realtime_pacer.h"
+#include "steerfeel/lcm/event_log.h"
+#include "steerfeel/lcm/logging_link.h"
 #include "steerfeel/sim/record.h"
 #include "steerfeel/sim/runner.h"
 #include "steerfeel/sim/scenario.h"
@@ -165,6 +171,11 @@ int main(int argc, char** argv) {
   cli.add_flag("--realtime", realtime,
                "pace each run in real time (clock_nanosleep to absolute deadlines, one per\n"
                "controller period); overruns are faults; summary.json gets the period error");
+  std::string lcm_log;
+  cli.add_option("--lcm-log", lcm_log,
+                 "record the run's frames and commands as an LCM event log FILE (simulated\n"
+                 "time stamps; exactly one scenario); kept only if the run completes")
+      ->type_name("FILE");
   cli.footer("Exit status: 0 every run passed or ran without expectations (NOCHECK), 1 an\n"
              "expectation, a run or the report failed, 2 bad usage, a bad scenario file or an\n"
              "output folder that cannot be written or is in use, 130/143 stopped by\n"
@@ -242,6 +253,11 @@ int main(int argc, char** argv) {
       }
     }
   }
+  if (!lcm_log.empty() && scenarios.size() != 1) {
+    app.Error("--lcm-log " + lcm_log + ": records exactly one scenario, got " +
+              std::to_string(scenarios.size()));
+    return apps::kExitUsage;
+  }
   {
     std::error_code ec;
     fs::create_directories(out, ec);
@@ -277,6 +293,17 @@ int main(int argc, char** argv) {
       return apps::kExitFailed;
     }
   }
+  // The log goes to FILE.partial now (a folder that is missing or read-only is a usage error
+  // before anything runs) and is renamed into place after a complete run.
+  std::unique_ptr<lcmio::EventLogWriter> log_writer;
+  if (!lcm_log.empty()) {
+    try {
+      log_writer = std::make_unique<lcmio::EventLogWriter>(lcm_log);
+    } catch (const std::exception& e) {
+      app.Error(std::string("--lcm-log: ") + e.what());
+      return apps::kExitUsage;
+    }
+  }
   InstallStopHandlers();
 
   // Run, `jobs` at a time. Progress on a terminal; one line per finished run otherwise.
@@ -308,6 +335,14 @@ int main(int argc, char** argv) {
           return std::make_unique<apps::RealTimePacer>(period_s);
         };
       }
+      if (log_writer) {
+        opt.make_link = [w = log_writer.get()](const sim::Scenario& sc) -> std::unique_ptr<sim::Link> {
+          // The delay as Simulation computes it; an invalid one is refused by Simulation.
+          const long long n = sim::WholeMultiple(sc.link_delay_s, sc.controller_period());
+          const int delay = n >= 0 && n <= 100000 ? static_cast<int>(n) : 0;
+          return std::make_unique<lcmio::LoggingLink>(std::make_unique<sim::InProcessLink>(delay), w);
+        };
+      }
       opt.progress = [&, i](double f) {
         fraction[i] = f;
         if (tty) show(scenarios[i].name);
@@ -328,6 +363,26 @@ int main(int argc, char** argv) {
   }
   for (auto& t : pool) t.join();
   if (tty) std::fprintf(stderr, "\n");
+
+  // The LCM log of a run that ran to its end (passed or not) is kept; otherwise its partial is
+  // removed with the writer.
+  bool log_failed = false;
+  if (log_writer) {
+    const sim::RunResult& r = results.front();
+    if (r.error.empty() && !r.interrupted && !g_signal) {
+      try {
+        log_writer->Close();
+        std::fprintf(stderr, "LCM log: %s (%lld events)\n", lcm_log.c_str(),
+                     static_cast<long long>(log_writer->events()));
+      } catch (const std::exception& e) {
+        app.Error(std::string("--lcm-log: ") + e.what());
+        log_failed = true;
+      }
+    } else {
+      std::fprintf(stderr, "steerfeel-sim: no LCM log written (the run did not complete)\n");
+    }
+    log_writer.reset();
+  }
 
   // The table.
   int failed = 0, nocheck = 0;
@@ -390,5 +445,5 @@ int main(int argc, char** argv) {
     }
     std::printf("report: %s/index.html\n", out.c_str());
   }
-  return failed ? apps::kExitFailed : apps::kExitOk;
+  return failed || log_failed ? apps::kExitFailed : apps::kExitOk;
 }
