@@ -25,3 +25,5 @@ endfunction()
 steerfeel_add_app(steerfeel-curve steerfeel_curve.cc steerfeel_feel steerfeel_config)
 steerfeel_add_app(steerfeel-sim steerfeel_sim.cc steerfeel_sim steerfeel_lcm steerfeel_realtime
                   Threads::Threads)
+steerfeel_add_app(steerfeel-replay steerfeel_replay.cc steerfeel_lcm steerfeel_sim steerfeel_config
+                  steerfeel_control nlohmann_json::nlohmann_json)

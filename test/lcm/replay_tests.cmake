@@ -16,3 +16,9 @@ add_test(NAME lcm.log_decode
 set_tests_properties(lcm.log_decode PROPERTIES
   ENVIRONMENT "PYTHONPATH=${STEERFEEL_LCM_PYTHONPATH};STEERFEEL_LCM_PYTHONPATH=${STEERFEEL_LCM_PYTHONPATH};MPLBACKEND=Agg"
   TIMEOUT 300)
+
+add_test(NAME lcm.replay_cli
+  COMMAND "${STEERFEEL_PYTHON}" "${CMAKE_CURRENT_LIST_DIR}/replay_cli_test.py"
+          $<TARGET_FILE:steerfeel-replay> $<TARGET_FILE:steerfeel-sim> "${PROJECT_SOURCE_DIR}")
+set_tests_properties(lcm.replay_cli PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${STEERFEEL_LCM_PYTHONPATH};MPLBACKEND=Agg" TIMEOUT 600)
