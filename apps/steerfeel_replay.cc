@@ -32,7 +32,9 @@
 //                 "checked": false; a "replay" object holds the log's figures.
 //   *.png         tools/report.py --plots, as steerfeel-sim draws them (unless --no-plots);
 //                 OUT/runs.json names this one run and OUT/index.html shows it.
-// Every file is written under a temporary name and renamed into place.
+// Every file is written under a temporary name and renamed into place. The log is read twice
+// (counts, times and recorded answers; then the replay), so memory holds 8 bytes per state and
+// 16 per command, not the states themselves.
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -43,11 +45,11 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <unistd.h>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -72,6 +74,7 @@ namespace {
 
 using namespace steerfeel;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr const char* kRecordedColumn = "recorded_ref_torque_Nm";
 // run.csv columns an LCM log does not carry: written as NaN.
 constexpr const char* kNotInLog[] = {
@@ -90,20 +93,35 @@ struct State {
   vehicle_state_t veh;
 };
 
-struct LogContents {
-  std::vector<State> states;
-  std::map<std::int64_t, double> recorded_tau;  // answers_sequence -> torque_ref_Nm
+// What a first pass over the log finds.
+struct LogScan {
+  std::vector<double> state_times_s;  // time_s of each rig state that has a vehicle state
+  // (answers_sequence, torque_ref_Nm) of every command, sorted by sequence; the first answer
+  // of a sequence is kept (a repeat, e.g. a watchdog's, is not the answer).
+  std::vector<std::pair<std::int64_t, double>> answers;
   long long rig_states = 0, vehicle_states = 0, commands = 0, other_events = 0;
-  long long unpaired = 0;         // rig states without a vehicle state at or before them
+  long long unpaired = 0;           // rig states without a vehicle state at or before them
   long long duplicate_answers = 0;  // commands answering a sequence already answered
   long long bytes = 0;
+
+  /// The recorded tau_ref answering rig state `sequence`, or NaN.
+  double RecordedTau(std::int64_t sequence) const {
+    const auto it = std::lower_bound(answers.begin(), answers.end(),
+                                     std::pair<std::int64_t, double>(sequence, -kInf));
+    return it != answers.end() && it->first == sequence ? it->second : kNaN;
+  }
 };
 
-// Reads and decodes every event. @throws std::runtime_error "LOG: byte N: ..." for a bad or
-// truncated event and for a message on our channels that does not decode.
-LogContents ReadLog(const std::string& path) {
+// Reads and decodes every event, calls on_state for each rig state paired with the latest
+// vehicle state before it in the log whose time_s is at or before its own, and (if `scan`)
+// counts and collects into it. Streams: memory does not grow with the log. @throws
+// std::runtime_error "LOG: byte N: ..." for a bad or truncated event and for a message on
+// our channels that does not decode.
+template <class OnState>
+void ForEachState(const std::string& path, LogScan* scan, OnState on_state) {
   lcmio::EventLogReader reader(path);
-  LogContents c;
+  LogScan ignored;
+  LogScan& c = scan ? *scan : ignored;
   std::optional<vehicle_state_t> veh;
   while (true) {
     const long long at = reader.offset();
@@ -130,7 +148,8 @@ LogContents ReadLog(const std::string& path) {
       ++c.rig_states;
       // NaN times compare false: such a state is unpaired.
       if (veh && veh->time_s <= m.time_s) {
-        c.states.push_back({m, *veh});
+        if (scan) c.state_times_s.push_back(m.time_s);
+        on_state(State{m, *veh});
       } else {
         ++c.unpaired;
       }
@@ -140,15 +159,21 @@ LogContents ReadLog(const std::string& path) {
         throw refuse("feedback_cmd_t");
       }
       ++c.commands;
-      if (!c.recorded_tau.emplace(m.answers_sequence, m.torque_ref_Nm).second) {
-        ++c.duplicate_answers;  // the first answer counts (a watchdog repeat is not it)
-      }
+      if (scan) c.answers.emplace_back(m.answers_sequence, m.torque_ref_Nm);
     } else {
       ++c.other_events;
     }
   }
   c.bytes = reader.offset();
-  return c;
+  if (scan) {
+    auto& a = c.answers;
+    std::stable_sort(a.begin(), a.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    const auto last = std::unique(a.begin(), a.end(),
+                                  [](const auto& x, const auto& y) { return x.first == y.first; });
+    c.duplicate_answers = static_cast<long long>(a.end() - last);
+    a.erase(last, a.end());
+  }
 }
 
 // True if a metric expression names (as a whole word) a column of kNotInLog.
@@ -328,9 +353,10 @@ int main(int argc, char** argv) {
   }
 
   // The log.
-  LogContents lc;
+  // Pass 1: counts, the states' times and the recorded answers; pass 2 (below) replays.
+  LogScan lc;
   try {
-    lc = ReadLog(log);
+    ForEachState(log, &lc, [](const State&) {});
   } catch (const std::exception& e) {
     app.Error(e.what());
     return apps::kExitFailed;
@@ -340,7 +366,8 @@ int main(int argc, char** argv) {
                  "steerfeel-replay: warning: %s: %lld of %lld rig states have no vehicle state "
                  "at or before them: skipped\n", log.c_str(), lc.unpaired, lc.rig_states);
   }
-  if (lc.states.empty()) {
+  const std::size_t n_states = lc.state_times_s.size();
+  if (n_states == 0) {
     app.Error(log + ": no " + lcmio::kRigStateChannel + " with a " + lcmio::kVehicleStateChannel +
               " at or before it to replay (" + std::to_string(lc.rig_states) + " rig states, " +
               std::to_string(lc.vehicle_states) + " vehicle states, " +
@@ -348,8 +375,8 @@ int main(int argc, char** argv) {
     return apps::kExitFailed;
   }
   std::vector<double> spacing;
-  for (std::size_t i = 1; i < lc.states.size(); ++i) {
-    spacing.push_back(lc.states[i].rig.time_s - lc.states[i - 1].rig.time_s);
+  for (std::size_t i = 1; i < n_states; ++i) {
+    spacing.push_back(lc.state_times_s[i] - lc.state_times_s[i - 1]);
   }
   const double log_period_s = spacing.empty() ? kNaN : Median(spacing);
   double dt_s = 0.0;
@@ -361,7 +388,7 @@ int main(int argc, char** argv) {
     if (!(log_period_s > 0)) {
       app.Error(log + ": cannot take the controller period from the rig states' spacing "
                 "(median " + std::to_string(log_period_s) + " s over " +
-                std::to_string(lc.states.size()) + " states); give --period-s");
+                std::to_string(n_states) + " states); give --period-s");
       return apps::kExitFailed;
     }
     dt_s = log_period_s;
@@ -395,8 +422,14 @@ int main(int argc, char** argv) {
   r.passed = true;
   const double t0 = WallSeconds();
   long long answered = 0;
+  std::size_t replayed = 0;
   double max_diff = 0.0;
   try {
+    // As steerfeel-sim: a run's folder that is a symbolic link would take its files out of OUT.
+    if (fs::is_symlink(fs::symlink_status(dir, ec))) {
+      throw std::runtime_error(dir + ": is a symbolic link; a run's folder must be a folder "
+                               "under OUT (remove the link)");
+    }
     fs::create_directories(dir);
     sim::RemoveRunFiles(dir);
     control::Controller controller(cp);
@@ -404,7 +437,7 @@ int main(int argc, char** argv) {
     sim::ExpectationSet metrics({}, sim::StandardMetricExpressions());
     ReplayCsv csv(dir + "/run.csv");
     double row[sim::kColumnCount];
-    for (const State& s : lc.states) {
+    ForEachState(log, nullptr, [&](const State& s) {
       const control::SensorFrame frame = lcmio::ToSensorFrame(s.rig, s.veh);
       const control::ActuatorCommand cmd = controller.Step(frame, dt_s);
       const feel::FeelOutput& fo = controller.feel_output();
@@ -437,19 +470,24 @@ int main(int argc, char** argv) {
       cin.zero_torque_shift_rad = row[sim::kZeroTorqueShift];
       row[sim::kCurveTorque] = curve.step(cin, sc.dt_s).torque_request_Nm;
 
-      double recorded = kNaN;
-      if (const auto it = lc.recorded_tau.find(s.rig.sequence); it != lc.recorded_tau.end()) {
-        recorded = it->second;
+      const double recorded = lc.RecordedTau(s.rig.sequence);
+      if (!std::isnan(recorded)) {
         ++answered;
         const double d = std::abs(cmd.torque_ref_Nm - recorded);
         if (!(d <= max_diff)) max_diff = d;  // NaN wins: a NaN difference is not hidden
       }
       metrics.Add(row);
       csv.Write(row, recorded);
+      ++replayed;
+    });
+    if (replayed != n_states) {
+      throw std::runtime_error(log + ": changed while it was replayed (" +
+                               std::to_string(n_states) + " states, then " +
+                               std::to_string(replayed) + ")");
     }
     csv.Close();
-    r.steps = static_cast<long long>(lc.states.size());
-    r.duration_s = lc.states.back().rig.time_s - lc.states.front().rig.time_s + dt_s;
+    r.steps = static_cast<long long>(n_states);
+    r.duration_s = lc.state_times_s.back() - lc.state_times_s.front() + dt_s;
     r.metrics = metrics.Metrics();
     // A metric of a column the log cannot give is unknown (null), not the 0 of no rows.
     for (auto& [expression, value] : r.metrics) {
@@ -480,14 +518,16 @@ int main(int argc, char** argv) {
         {"vehicle_states", lc.vehicle_states},
         {"commands", lc.commands},
         {"other_events", lc.other_events},
-        {"states_replayed", static_cast<long long>(lc.states.size())},
+        {"states_replayed", static_cast<long long>(n_states)},
         {"states_without_vehicle_state", lc.unpaired},
         {"states_with_recorded_command", answered},
         {"duplicate_answers", lc.duplicate_answers},
         {"max_abs_tau_diff_Nm", answered ? number(max_diff) : nlohmann::ordered_json(nullptr)},
     };
-    sim::WriteFileAtomically(dir + "/summary.json", j.dump(2, ' ', false,
-                             nlohmann::ordered_json::error_handler_t::replace) + "\n");
+    if (!fs::is_symlink(fs::symlink_status(dir, ec))) {
+      sim::WriteFileAtomically(dir + "/summary.json", j.dump(2, ' ', false,
+                               nlohmann::ordered_json::error_handler_t::replace) + "\n");
+    }
     sim::WriteFileAtomically(out + "/runs.json", "{\"runs\": [\"" + name + "\"]}\n");
   } catch (const std::exception& e) {
     if (r.error.empty()) r.error = e.what();
@@ -497,7 +537,7 @@ int main(int argc, char** argv) {
     return apps::kExitFailed;
   }
   std::printf("%s: %zu states replayed at %.9g s, %lld with a recorded command, "
-              "max |new - recorded tau_ref| = %.9g N m\n", dir.c_str(), lc.states.size(), dt_s,
+              "max |new - recorded tau_ref| = %.9g N m\n", dir.c_str(), n_states, dt_s,
               answered, answered ? max_diff : kNaN);
 
   if (!no_plots) {

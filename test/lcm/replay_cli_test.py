@@ -248,6 +248,16 @@ class ReplayTool(common_cli.CommonCli, unittest.TestCase):
         self.assertEqual(s["replay"]["states_replayed"], 1)
         self.assertIsNone(s["metrics"]["max_abs(ref_torque_Nm - recorded_ref_torque_Nm)"])
 
+    def test_a_run_folder_that_is_a_symbolic_link_is_refused(self):
+        out = os.path.join(self.d, "out")
+        os.makedirs(os.path.join(self.d, "elsewhere"))
+        os.makedirs(out)
+        os.symlink(os.path.join(self.d, "elsewhere"), os.path.join(out, "x"))
+        r = replay(self.log, "-o", out, "--scenario", SCENARIO, "--no-plots", "--name", "x")
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn("is a symbolic link", r.stderr)
+        self.assertEqual(os.listdir(os.path.join(self.d, "elsewhere")), [])
+
     def test_usage_errors_exit_2(self):
         out = os.path.join(self.d, "out")
         for args, what in (((), "exactly one of --scenario"),
