@@ -11,8 +11,9 @@ build/lcmtypes/python), else from STEERFEEL_LCM_PYTHONPATH, else from PYTHONPATH
 With -o OUT_DIR: one CSV per channel, OUT_DIR/CHANNEL.csv, with the columns
 event, offset, timestamp_us, then the message's fields in .lcm order (an array
 field F[n] becomes F_0 .. F_{n-1}; booleans 0/1; doubles as Python's repr, the
-shortest text that reads back to the same double). Each file is written under a
-temporary name and renamed into place. Without -o (or with --summary) a summary
+shortest text that reads back to the same double). Each file is streamed to a
+temporary name as the log is read (memory does not grow with the log) and renamed
+into place at the end. Without -o (or with --summary) a summary
 is printed: events, bytes, and per channel the type, count and first/last
 timestamp.
 
@@ -30,9 +31,8 @@ import importlib
 import io
 import os
 import sys
+import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from atomicfile import write_atomic  # noqa: E402
 
 CHANNEL_TYPES = {
     "STEERFEEL_RIG_STATE": "rig_state_t",
@@ -89,9 +89,61 @@ def text(v):
     return str(v)
 
 
-def read_log(path, types):
-    """(channels, problems, size): channels maps a channel to {type, rows [(event, offset,
-    timestamp, msg)]}; problems are strings naming event, offset and channel."""
+class CsvSinks:
+    """OUT_DIR/CHANNEL.csv, one per channel, streamed to temporary files beside them (opened
+    at a channel's first message) and renamed into place by close(); removed by abort()."""
+
+    def __init__(self, out_dir):
+        self.out_dir = out_dir
+        self.open = {}  # channel -> (file, csv writer, temporary path, final path)
+        if out_dir:
+            os.makedirs(out_dir, exist_ok=True)
+
+    def write(self, channel, event, offset, timestamp, msg):
+        if not self.out_dir:
+            return
+        if channel not in self.open:
+            final = os.path.join(self.out_dir, channel + ".csv")
+            fd, tmp = tempfile.mkstemp(dir=self.out_dir, prefix="." + channel + ".csv.",
+                                       suffix=".tmp")
+            f = os.fdopen(fd, "w", encoding="utf-8", newline="")
+            w = csv.writer(f, lineterminator="\n")
+            w.writerow(["event", "offset", "timestamp_us"] + [c for c, _ in fields_of(msg)])
+            self.open[channel] = (f, w, tmp, final)
+        self.open[channel][1].writerow([event, offset, timestamp] +
+                                       [text(v) for _, v in fields_of(msg)])
+
+    def close(self):
+        """Renames every file into place; returns the final paths, sorted."""
+        done = []
+        for f, _, tmp, final in self.open.values():
+            f.close()
+            os.chmod(tmp, 0o666 & ~_umask())
+            os.replace(tmp, final)
+            done.append(final)
+        self.open = {}
+        return sorted(done)
+
+    def abort(self):
+        for f, _, tmp, _ in self.open.values():
+            f.close()
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+        self.open = {}
+
+
+def _umask():
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def read_log(path, types, sinks):
+    """(channels, problems, size): channels maps a channel to {type, count, first, last
+    timestamps}; every decoded message goes to sinks as it is read (memory does not grow with
+    the log); problems are strings naming event, offset and channel."""
     import lcm
 
     if not os.path.isfile(path):
@@ -117,8 +169,11 @@ def read_log(path, types):
             except ValueError as e:
                 problems.append(f"{where}: does not decode: {e}")
             else:
-                ch = channels.setdefault(ev.channel, {"type": cls.__name__, "rows": []})
-                ch["rows"].append((ev.eventnum, offset, ev.timestamp, msg))
+                ch = channels.setdefault(ev.channel, {"type": cls.__name__, "count": 0,
+                                                      "first": ev.timestamp})
+                ch["count"] += 1
+                ch["last"] = ev.timestamp
+                sinks.write(ev.channel, ev.eventnum, offset, ev.timestamp, msg)
         offset = log.tell()
     log.close()
     if offset < size:
@@ -127,22 +182,6 @@ def read_log(path, types):
     elif offset == 0:
         problems.append(f"{path}: byte 0: no LCM event (not an LCM log?)")
     return channels, problems, size
-
-
-def write_csvs(out_dir, channels):
-    os.makedirs(out_dir, exist_ok=True)
-    written = []
-    for channel, ch in sorted(channels.items()):
-        rows = ch["rows"]
-
-        def write(f, rows=rows):
-            w = csv.writer(f, lineterminator="\n")
-            w.writerow(["event", "offset", "timestamp_us"] + [c for c, _ in fields_of(rows[0][3])])
-            for event, offset, ts, msg in rows:
-                w.writerow([event, offset, ts] + [text(v) for _, v in fields_of(msg)])
-
-        written.append(write_atomic(os.path.join(out_dir, channel + ".csv"), write))
-    return written
 
 
 def main(argv=None):
@@ -160,19 +199,23 @@ def main(argv=None):
         print(f"lcm_decode: error: cannot import the lcm-gen types ({e}); give --types DIR or "
               "set STEERFEEL_LCM_PYTHONPATH", file=sys.stderr)
         return 2
+    sinks = CsvSinks(args.out)
     try:
-        channels, problems, size = read_log(args.log, types)
-        written = write_csvs(args.out, channels) if args.out else []
+        channels, problems, size = read_log(args.log, types, sinks)
+        written = sinks.close()
     except (OSError, IOError, ValueError) as e:
+        sinks.abort()
         print(f"lcm_decode: error: {e}", file=sys.stderr)
         return 1
+    except BaseException:
+        sinks.abort()
+        raise
     if args.summary or not args.out:
-        n = sum(len(ch["rows"]) for ch in channels.values())
+        n = sum(ch["count"] for ch in channels.values())
         print(f"{args.log}: {size} bytes, {n} events decoded, {len(problems)} problems")
         for channel, ch in sorted(channels.items()):
-            rows = ch["rows"]
-            print(f"  {channel:28s} {ch['type']:16s} {len(rows):8d} events, "
-                  f"t = {rows[0][2]} .. {rows[-1][2]} us")
+            print(f"  {channel:28s} {ch['type']:16s} {ch['count']:8d} events, "
+                  f"t = {ch['first']} .. {ch['last']} us")
     for path in written:
         print(path)
     for msg in problems:
