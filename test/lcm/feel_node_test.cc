@@ -98,10 +98,12 @@ TEST(FeelNodeCore, WatchdogRampsTorqueToZeroWithinTheDocumentedTime) {
   for (int k = 1; k <= 400; ++k) {
     const double now = last_state_s + k * kPeriod;
     const auto cmd = b.core.Tick(now);
-    if (now - last_state_s <= o.watchdog_timeout_s + 1e-12) {
+    // Within a rounding of the timeout either is right (k * period is not exact in binary).
+    if (now - last_state_s < o.watchdog_timeout_s - 1e-9) {
       EXPECT_FALSE(cmd.has_value()) << "watchdog before its timeout at +" << now - last_state_s;
       continue;
     }
+    if (!cmd && now - last_state_s < o.watchdog_timeout_s + 1e-9) continue;
     ASSERT_TRUE(cmd.has_value()) << "+" << now - last_state_s;
     EXPECT_EQ(cmd->status & feedback_cmd_t::STATUS_WATCHDOG, feedback_cmd_t::STATUS_WATCHDOG);
     EXPECT_EQ(cmd->answers_sequence, 0);
@@ -117,29 +119,38 @@ TEST(FeelNodeCore, WatchdogRampsTorqueToZeroWithinTheDocumentedTime) {
   EXPECT_GE(zero_at, o.watchdog_timeout_s + o.ramp_down_s - 2 * kPeriod);
   std::string unused;
   const status_t s = b.core.Status(last_state_s + 0.4);
-  EXPECT_EQ(s.state, status_t::STATE_FAULT);
+  EXPECT_EQ(int{s.state}, int{status_t::STATE_FAULT});
   EXPECT_NE(s.reason.find("rig state missing"), std::string::npos) << s.reason;
   EXPECT_TRUE(s.fault_codes & status_t::FAULT_RIG_STATE_MISSING);
 }
 
-// After a gap, fresh states fade the torque back in: each command differs from the one before
-// by at most the fade-in step |tau| period / ramp_up plus what the generator itself changes.
+// After a gap, fresh states fade the torque back in from where the watchdog left it (zero):
+// the first answer is at most one fade-in step from 0, and each command differs from the one before by at most the fade-in
+// step (|tau_gen| period / ramp_up) plus what the generator's own torque changed (after a
+// restart the generator starts afresh, its slew limiter included).
 void ExpectFadeInWithoutJump(Bench& b, double t, std::int64_t first_sequence, double tau_settled,
                              const FeelNodeOptions& o) {
-  double prev = 0.0;
-  const double step_max = std::abs(tau_settled) * kPeriod / o.ramp_up_s * 1.05 + 1e-9;
+  double prev = 0.0, prev_gen = 0.0;
   bool reached = false;
   for (int k = 0; k < 400; ++k) {
     t += kPeriod;
     const auto a = b.Send(t, false, k == 0 ? first_sequence : -1);
     ASSERT_TRUE(a.has_value());
-    const double tau = a->command.torque_ref_Nm;
-    EXPECT_LE(std::abs(tau - prev), step_max) << "jump at fade-in step " << k;
+    const double tau = a->command.torque_ref_Nm, gen = a->debug.torque_Nm;
+    if (k == 0) {  // from the watchdog's zero by one fade-in step at most
+      EXPECT_LE(std::abs(tau), std::abs(gen) * kPeriod / o.ramp_up_s + 1e-12);
+    } else {
+      const double step_max =
+          std::abs(gen) * kPeriod / o.ramp_up_s + std::abs(gen - prev_gen) + 1e-12;
+      EXPECT_LE(std::abs(tau - prev), step_max) << "jump at fade-in step " << k;
+    }
+    EXPECT_NE(a->command.status & int{feedback_cmd_t::STATUS_RECOVERING} , b.core.gain() >= 1.0);
     prev = tau;
+    prev_gen = gen;
     if (b.core.gain() >= 1.0) reached = true;
   }
   EXPECT_TRUE(reached) << "the gain never returned to 1";
-  // Back to the generator's torque, within 0.2 s (ramp up) + a period.
+  // Back to the generator's settled torque once the fade-in (0.2 s) is over.
   EXPECT_NEAR(prev, tau_settled, 1e-6 * std::abs(tau_settled) + 1e-9);
 }
 
@@ -171,7 +182,7 @@ TEST(FeelNodeCore, LockstepHasNoWallClockWatchdog) {
   for (int k = 1; k <= 2000; ++k) EXPECT_FALSE(b.core.Tick(t + k * kPeriod).has_value());
   const auto a = b.Send(t + 2.0, true);
   EXPECT_EQ(b.core.gain(), 1.0);
-  EXPECT_EQ(a->command.status & (feedback_cmd_t::STATUS_WATCHDOG | feedback_cmd_t::STATUS_RECOVERING), 0);
+  EXPECT_EQ(a->command.status & (int{feedback_cmd_t::STATUS_WATCHDOG} | int{feedback_cmd_t::STATUS_RECOVERING}), 0);
 }
 
 TEST(FeelNodeCore, ForeignTruncatedCorruptedAndOutOfOrderStatesAreCountedAndDropped) {
@@ -189,7 +200,8 @@ TEST(FeelNodeCore, ForeignTruncatedCorruptedAndOutOfOrderStatesAreCountedAndDrop
   std::string trailing = good + "x";
   vehicle_state_t v{};
   const std::string foreign = Bytes(v);  // a vehicle state on the rig channel
-  for (const std::string* m : {&garbage, &truncated, &corrupted, &trailing, &foreign}) {
+  const std::string* bad[] = {&garbage, &truncated, &corrupted, &trailing, &foreign};
+  for (const std::string* m : bad) {
     EXPECT_FALSE(b.core.OnRigState(m->data(), m->size(), 0.011).has_value());
   }
   r.encoder_angle_rad = std::numeric_limits<double>::quiet_NaN();
@@ -230,7 +242,7 @@ TEST(FeelNodeCore, ARepeatedStateGetsTheSameAnswerWithoutSteppingTheGenerator) {
 
 sim::Scenario ShortThesisScenario(const char* name, double duration_s) {
   return sim::LoadScenario(std::string(STEERFEEL_SOURCE_DIR "/scenarios/thesis/") + name,
-                           {"duration_s=" + std::to_string(duration_s)});
+                           {"duration_s=" + std::to_string(duration_s), "expect=[]"});
 }
 
 double Clock() {
@@ -244,7 +256,7 @@ void ExpectSameRecords(const sim::Recording& a, const sim::Recording& b) {
     for (std::size_t c = 0; c < sim::kColumnCount; ++c) {
       const double x = a.row(i)[c], y = b.row(i)[c];
       ASSERT_TRUE(x == y || (std::isnan(x) && std::isnan(y)))
-          << "row " << i << " column " << sim::kColumns[c].name << ": " << x << " vs " << y;
+          << "row " << i << " column " << sim::ColumnNames()[c] << ": " << x << " vs " << y;
     }
   }
 }
@@ -313,7 +325,8 @@ TEST(LcmLoop, BadCommandsAreCountedAndNeverApplied) {
   c.answers_sequence = 7;  // never sent
   const std::string unanswerable = Bytes(c);
   const std::string garbage = "xx";
-  for (const std::string* m : {&inf, &unanswerable, &garbage}) {
+  const std::string* bad[] = {&inf, &unanswerable, &garbage};
+  for (const std::string* m : bad) {
     lcm.publish(kFeedbackCmdChannel, m->data(), static_cast<unsigned>(m->size()));
   }
   EXPECT_FALSE(link.ReceiveCommand().has_value());  // none of them answers state 1
