@@ -92,6 +92,12 @@ int main(int argc, char** argv) {
     app.Error(e.what());
     return apps::kExitUsage;
   }
+  if (sc.link_delay_s != 0.0) {
+    app.Error(sc.file + ": link.delay_s = " + std::to_string(sc.link_delay_s) +
+              ": over LCM the delay is the bus's own; leave link.delay_s out (or 0) for "
+              "steerfeel-plant-node");
+    return apps::kExitUsage;
+  }
   if (lo.lockstep == false && lo.answer_budget_s >= sc.controller_period()) {
     app.UsageError("--answer-budget-s " + std::to_string(lo.answer_budget_s) +
                    ": must be below the controller period " + std::to_string(sc.controller_period()) + " s");
