@@ -210,7 +210,8 @@ class Watchdog(Hub, unittest.TestCase):
             if c == "STEERFEEL_FEEL_DEBUG":
                 last_debug = m
             elif c == "STEERFEEL_FEEDBACK_CMD" and m.answers_sequence != 0:
-                self.assertIsNotNone(last_debug)
+                if last_debug is None:
+                    continue  # our debug subscription reached the hub after the command one
                 self.assertEqual(last_debug.answers_sequence, m.answers_sequence)
                 answers.append((t, m, last_debug.torque_Nm))
 
