@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
               "steerfeel-plant-node");
     return apps::kExitUsage;
   }
+  lo.period_s = sc.controller_period();
   if (lo.lockstep == false && lo.answer_budget_s >= sc.controller_period()) {
     app.UsageError("--answer-budget-s " + std::to_string(lo.answer_budget_s) +
                    ": must be below the controller period " + std::to_string(sc.controller_period()) + " s");

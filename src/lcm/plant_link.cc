@@ -31,6 +31,7 @@ LcmPlantLink::LcmPlantLink(::lcm::LCM& lcm, const PlantLinkOptions& options,
   subscriptions_.push_back(lcm_.subscribe(kFeedbackCmdChannel, &LcmPlantLink::OnCommand, this));
   subscriptions_.push_back(lcm_.subscribe(kFeelDebugChannel, &LcmPlantLink::OnDebug, this));
   latencies_s_.reserve(1u << 16);
+  period_errors_s_.reserve(4096);
   fd_ = TuneLcmSocket(lcm_);
 }
 
@@ -60,11 +61,51 @@ void LcmPlantLink::PublishFrame(double now_s) {
 void LcmPlantLink::SendFrame(const control::SensorFrame& frame) {
   Encode(ToVehicleState(frame), &vehicle_bytes_);
   Encode(ToRigState(frame, opt_.lockstep), &rig_bytes_);
+  const double now = clock_();
+  if (n_.states_sent > 0) {
+    const double err = std::abs((now - last_sent_at_s_) - opt_.period_s);
+    if (period_errors_s_.size() < 65536) period_errors_s_.push_back(err);
+    period_error_max_s_ = std::max(period_error_max_s_, err);
+  }
   last_sent_ = frame.sequence;
-  last_sent_at_s_ = clock_();
-  if (first_sent_at_s_ < 0) first_sent_at_s_ = last_sent_at_s_;
+  last_sent_at_s_ = now;
+  if (first_sent_at_s_ < 0) first_sent_at_s_ = now;
   ++n_.states_sent;
-  PublishFrame(last_sent_at_s_);
+  PublishFrame(now);
+  if (now >= next_status_s_) PublishStatus(now);
+}
+
+void LcmPlantLink::PublishStatus(double now_s) {
+  status_t s{};
+  s.time_s = now_s - first_sent_at_s_;
+  s.node = "plant-node";
+  const std::int64_t dropped = n_.decode_errors + n_.non_finite + n_.unanswerable + n_.stale;
+  s.state = !error_.empty() ? status_t::STATE_FAULT
+            : (n_.late > 0 || dropped > 0 || n_.watchdog > 0) ? status_t::STATE_DEGRADED
+                                                              : status_t::STATE_OK;
+  s.reason = error_;
+  if (s.reason.empty() && s.state != status_t::STATE_OK) {
+    s.reason = "late " + std::to_string(n_.late) + ", dropped " + std::to_string(dropped) +
+               ", watchdog commands " + std::to_string(n_.watchdog);
+  }
+  if (n_.decode_errors > 0) s.fault_codes |= status_t::FAULT_DECODE;
+  if (n_.non_finite > 0) s.fault_codes |= status_t::FAULT_NON_FINITE;
+  s.received = n_.commands;
+  s.dropped = dropped;
+  s.stale = n_.stale;
+  s.decode_errors = n_.decode_errors;
+  s.out_of_order = n_.stale;
+  s.unanswerable = n_.unanswerable;
+  s.overruns = n_.late;
+  s.period_error_p50_s = Percentile(period_errors_s_, 0.50);
+  s.period_error_p99_s = Percentile(period_errors_s_, 0.99);
+  s.period_error_max_s = period_error_max_s_;
+  period_errors_s_.clear();
+  period_error_max_s_ = 0.0;
+  Encode(s, &buf_);
+  lcm_.publish(kStatusChannel, buf_.data(), static_cast<unsigned int>(buf_.size()));
+  Log(kStatusChannel, buf_.data(), buf_.size(), now_s);
+  next_status_s_ = now_s + opt_.status_period_s;
 }
 
 void LcmPlantLink::OnDebug(const ::lcm::ReceiveBuffer* rbuf, const std::string& channel) {

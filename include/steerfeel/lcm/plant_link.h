@@ -12,7 +12,8 @@
 //              that has arrived is used (it may answer the previous tick: allowed lag 1).
 //              No command at all within startup_timeout_s is an error.
 // Commands that do not decode, carry non-finite numbers, or answer a state never sent or one
-// older than an answer already taken are counted and dropped.
+// older than an answer already taken are counted and dropped. About once a second (and with
+// the first state) the link publishes STEERFEEL_STATUS as node "plant-node".
 
 #include <cstdint>
 #include <functional>
@@ -39,6 +40,8 @@ struct PlantLinkOptions {
   double startup_timeout_s = 30.0;  // the first answer (the feel node may still start) [s]
   double resend_period_s = 0.1;     // lockstep: resend an unanswered state this often [s]
   double answer_budget_s = 0.0005;  // real time: wait for this tick's answer at most this [s]
+  double period_s = 0.001;          // controller period: the nominal spacing of the states [s]
+  double status_period_s = 1.0;     // STEERFEEL_STATUS ("plant-node") this often [s]
 };
 
 struct PlantLinkCounters {
@@ -79,6 +82,7 @@ class LcmPlantLink final : public sim::Link {
   // Handles what arrives within wait_s; false if LCM's socket failed.
   bool HandleFor(double wait_s);
   void Log(const std::string& channel, const void* data, std::size_t size, double now_s);
+  void PublishStatus(double now_s);
 
   ::lcm::LCM& lcm_;
   PlantLinkOptions opt_;
@@ -100,6 +104,10 @@ class LcmPlantLink final : public sim::Link {
   bool any_command_ = false;
   std::vector<double> latencies_s_;     // state sent -> its command received (wall)
   double latency_max_s_ = 0.0;
+  // STEERFEEL_STATUS: the spacing of the states sent against the period, since the last status.
+  double next_status_s_ = -1.0;
+  std::vector<double> period_errors_s_;
+  double period_error_max_s_ = 0.0;
 };
 
 }  // namespace steerfeel::lcmio
