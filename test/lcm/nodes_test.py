@@ -11,6 +11,7 @@
 - foreign, truncated and corrupted messages on our channels are counted (STEERFEEL_STATUS)
   and dropped; a plant node without a feel node fails with a message naming the wait.
 """
+import csv
 import filecmp
 import json
 import os
@@ -103,15 +104,17 @@ class Listener:
 
 
 class Lockstep(Hub, unittest.TestCase):
-    def run_pair(self, name, overrides=()):
+    def run_pair(self, name, overrides=(), check_logs=False):
         sets = [a for o in overrides for a in ("--set", o)]
         with tempfile.TemporaryDirectory() as tmp:
             sim = subprocess.run([SIM, scenario(name), "-o", f"{tmp}/sim", "--no-plots", *sets],
                                  capture_output=True, text=True)
             self.assertIn(sim.returncode, (0, 1), sim.stderr)
-            node = FeelNode(self.hub.url, "--scenario", scenario(name), *sets)
+            feel_log = ["--lcm-log", f"{tmp}/feel.lcmlog"] if check_logs else []
+            plant_log = ["--lcm-log", f"{tmp}/plant.lcmlog"] if check_logs else []
+            node = FeelNode(self.hub.url, "--scenario", scenario(name), *sets, *feel_log)
             plant = subprocess.run([PLANT, scenario(name), "-o", f"{tmp}/lcm", "--no-plots",
-                                    "--lcm-url", self.hub.url, "--lockstep", *sets],
+                                    "--lcm-url", self.hub.url, "--lockstep", *sets, *plant_log],
                                    capture_output=True, text=True, timeout=600)
             err = node.stop(self)
             self.assertEqual(plant.returncode, sim.returncode, plant.stdout + plant.stderr)
@@ -132,13 +135,43 @@ class Lockstep(Hub, unittest.TestCase):
             for k in ("decode_errors", "unanswerable", "stale", "non_finite"):
                 self.assertEqual(link[k], 0, k)
             self.assertIn(f"answered {ticks}", err)
+            if check_logs:
+                self.check_logs(tmp, b, ticks)
             return s_lcm
+
+    def decode(self, log, out):
+        r = subprocess.run([sys.executable, os.path.join(SRC, "tools", "lcm_decode.py"), log,
+                            "-o", out], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        tables = {}
+        for f in os.listdir(out):
+            with open(os.path.join(out, f)) as fh:
+                tables[f[:-4]] = list(csv.DictReader(fh))
+        return tables
+
+    def check_logs(self, tmp, run_csv, ticks):
+        """Both nodes' logs decode independently (Python LCM, lcm-gen's types) to the run."""
+        with open(run_csv) as f:
+            ref = [float(row["ref_torque_Nm"]) for row in csv.DictReader(f)]
+        for who in ("plant", "feel"):
+            t = self.decode(f"{tmp}/{who}.lcmlog", f"{tmp}/{who}-csv")
+            rig = {int(r["sequence"]): r for r in t["STEERFEEL_RIG_STATE"]}  # resends collapse
+            self.assertEqual(sorted(rig), list(range(1, ticks + 1)), who)
+            cmds = [r for r in t["STEERFEEL_FEEDBACK_CMD"]]
+            self.assertEqual([int(r["answers_sequence"]) for r in cmds], list(range(1, ticks + 1)))
+            # Each tick holds the command answering its own state (lockstep, one rate).
+            if len(ref) == ticks:
+                self.assertEqual([float(r["torque_ref_Nm"]) for r in cmds], ref, who)
+            self.assertEqual(len(t["STEERFEEL_FEEL_DEBUG"]), ticks, who)
 
     def test_bitwise_on_thesis_scenarios(self):
         for name in ("velocity_limiter_pi", "obstacle_false_alarm_rate_model", "ramp_steer_100kmh",
                      "stationary_centre_capture", "weave_hysteresis_fix_30kmh"):
             with self.subTest(name):
                 self.run_pair(name)
+
+    def test_both_nodes_logs_decode_to_the_run(self):
+        self.run_pair("velocity_limiter_pi", check_logs=True)
 
     def test_bitwise_at_a_slower_controller(self):
         # 2 ms controller period over 1 ms plant ticks: sample and hold across the bus too.
