@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <cstdlib>
@@ -67,6 +68,12 @@ inline std::string CommandLine(int argc, char** argv) {
 }
 
 /// The current UTC time as ISO 8601, e.g. "2026-12-15T21:04:05Z"; "" if the clock fails.
+/// Seconds on the monotonic clock (steady_clock): the wall clock apps pass into the libraries.
+inline double WallSeconds() {
+  using clock = std::chrono::steady_clock;
+  return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
+}
+
 inline std::string UtcNowIso8601() {
   const std::time_t now = std::time(nullptr);
   std::tm tm{};

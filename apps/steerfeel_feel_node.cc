@@ -27,11 +27,6 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void OnStop(int) { g_stop = 1; }
 
-double WallSeconds() {
-  using clock = std::chrono::steady_clock;
-  return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -105,7 +100,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<lcmio::EventLogWriter> log;
     if (!log_file.empty()) log = std::make_unique<lcmio::EventLogWriter>(log_file);
     lcmio::FeelNodeCore core(params, opt);
-    lcmio::FeelNode node(lcm, core, WallSeconds, log.get());
+    lcmio::FeelNode node(lcm, core, steerfeel::apps::WallSeconds, log.get());
     struct sigaction sa {};
     sa.sa_handler = OnStop;
     sigemptyset(&sa.sa_mask);
@@ -113,8 +108,8 @@ int main(int argc, char** argv) {
     sigaction(SIGTERM, &sa, nullptr);
     std::fprintf(stderr, "steerfeel-feel-node: on %s, period %g s, features %s\n", url.c_str(),
                  period_s, params.feel.features.ToString().c_str());
-    const double t0 = WallSeconds();
-    while (!g_stop && (duration_s <= 0.0 || WallSeconds() - t0 < duration_s)) {
+    const double t0 = steerfeel::apps::WallSeconds();
+    while (!g_stop && (duration_s <= 0.0 || steerfeel::apps::WallSeconds() - t0 < duration_s)) {
       if (!node.SpinOnce(0.05)) {
         app.Error("--lcm-url " + url + ": the LCM connection failed");
         return apps::kExitFailed;

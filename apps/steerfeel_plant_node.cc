@@ -41,11 +41,6 @@ extern "C" void OnStop(int sig) {
   g_stop.store(true);
 }
 
-double WallSeconds() {
-  using clock = std::chrono::steady_clock;
-  return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -130,13 +125,13 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   sim::RunOptions opt;
-  opt.wall_clock = WallSeconds;
+  opt.wall_clock = steerfeel::apps::WallSeconds;
   opt.stop = &g_stop;
   opt.provenance.command_line = apps::CommandLine(argc, argv);
   opt.provenance.date = apps::UtcNowIso8601();
   opt.provenance.host = apps::HostName();
   opt.make_link = [&](const sim::Scenario&) -> std::unique_ptr<sim::Link> {
-    return std::make_unique<lcmio::LcmPlantLink>(lcm, lo, WallSeconds, log.get());
+    return std::make_unique<lcmio::LcmPlantLink>(lcm, lo, steerfeel::apps::WallSeconds, log.get());
   };
   if (realtime) {
     opt.make_pacer = [](double period_s) -> std::unique_ptr<sim::Pacer> {

@@ -82,11 +82,6 @@ constexpr const char* kNotInLog[] = {
     "sideslip_rad",     "slip_front_rad",     "x_m",               "y_m",
     "heading_rad",      "aligning_torque_Nm", "driver_phase"};
 
-double WallSeconds() {
-  using clock = std::chrono::steady_clock;
-  return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
-}
-
 // One rig state with the vehicle state it is paired with.
 struct State {
   rig_state_t rig;
@@ -420,7 +415,7 @@ int main(int argc, char** argv) {
   r.name = name;
   r.out_dir = dir;
   r.passed = true;
-  const double t0 = WallSeconds();
+  const double t0 = steerfeel::apps::WallSeconds();
   long long answered = 0;
   std::size_t replayed = 0;
   double max_diff = 0.0;
@@ -499,7 +494,7 @@ int main(int argc, char** argv) {
     r.error = e.what();
     r.passed = false;
   }
-  r.wall_time_s = WallSeconds() - t0;
+  r.wall_time_s = steerfeel::apps::WallSeconds() - t0;
   sc.name = name;
   sc.expect.clear();  // closed-loop expectations say nothing about an open-loop replay
 

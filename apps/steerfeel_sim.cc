@@ -45,11 +45,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double WallSeconds() {
-  using clock = std::chrono::steady_clock;
-  return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
-}
-
 using steerfeel::apps::Python;
 using steerfeel::apps::ToolsDir;
 
@@ -327,7 +322,7 @@ int main(int argc, char** argv) {
   auto worker = [&] {
     for (std::size_t i; (i = next++) < scenarios.size();) {
       sim::RunOptions opt;
-      opt.wall_clock = WallSeconds;
+      opt.wall_clock = steerfeel::apps::WallSeconds;
       opt.provenance = provenance;
       opt.stop = &g_stop;  // a run that starts after it was raised does not run at all
       if (realtime) {

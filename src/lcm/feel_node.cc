@@ -1,7 +1,5 @@
 #include "steerfeel/lcm/feel_node.h"
 
-#include <poll.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <stdexcept>
 
 #include "steerfeel/lcm/socket.h"
+#include "steerfeel/lcm/timing.h"
 
 namespace steerfeel::lcmio {
 namespace {
@@ -20,13 +19,6 @@ void CheckPositive(double v, const char* name) {
   }
 }
 
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  const std::size_t k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
 }  // namespace
 
 FeelNodeCore::FeelNodeCore(const control::ControllerParams& params, const FeelNodeOptions& options)
@@ -36,7 +28,6 @@ FeelNodeCore::FeelNodeCore(const control::ControllerParams& params, const FeelNo
   CheckPositive(opt_.ramp_down_s, "ramp_down_s");
   CheckPositive(opt_.ramp_up_s, "ramp_up_s");
   CheckPositive(opt_.status_period_s, "status_period_s");
-  period_errors_s_.reserve(4096);
 }
 
 void FeelNodeCore::Ramp(bool fresh, double dt_s) {
@@ -107,9 +98,7 @@ std::optional<FeelNodeCore::Answer> FeelNodeCore::OnRigState(const void* data, s
   }
   ++n_.received;
   if (have_rig_ && !restart) {
-    const double err = std::abs((now_s - rig_rx_s_) - opt_.period_s);
-    if (period_errors_s_.size() < 65536) period_errors_s_.push_back(err);
-    period_error_max_s_ = std::max(period_error_max_s_, err);
+    period_errors_.Add(std::abs((now_s - rig_rx_s_) - opt_.period_s));
   }
   have_rig_ = true;
   rig_rx_s_ = now_s;
@@ -220,11 +209,7 @@ status_t FeelNodeCore::Status(double now_s) {
   s.out_of_order = n_.out_of_order;
   s.unanswerable = 0;
   s.overruns = n_.overruns;
-  s.period_error_p50_s = Percentile(period_errors_s_, 0.50);
-  s.period_error_p99_s = Percentile(period_errors_s_, 0.99);
-  s.period_error_max_s = period_error_max_s_;
-  period_errors_s_.clear();
-  period_error_max_s_ = 0.0;
+  period_errors_.Report(&s);
   decode_errors_window_ = 0;
   return s;
 }
@@ -277,14 +262,9 @@ bool FeelNode::SpinOnce(double max_wait_s) {
   const double wait_s = std::clamp(std::min(next_tick_s_, next_status_s_) - now, 0.0, max_wait_s);
   if (lcm_.getFileno() != fd_) fd_ = TuneLcmSocket(lcm_);  // reconnected
   if (fd_ < 0) return false;  // tcpq: the hub is not reachable
-  pollfd p{fd_, POLLIN, 0};
-  timespec ts{static_cast<time_t>(wait_s), static_cast<long>((wait_s - std::floor(wait_s)) * 1e9)};
-  const int r = ppoll(&p, 1, &ts, nullptr);
-  if (r < 0 && errno != EINTR) return false;
-  if (r > 0) {
-    if (p.revents & (POLLERR | POLLHUP | POLLNVAL)) return false;
-    if (lcm_.handle() != 0) return false;
-  }
+  const WaitResult w = WaitReadable(fd_, wait_s);
+  if (w == WaitResult::kFailed) return false;
+  if (w == WaitResult::kReadable && lcm_.handle() != 0) return false;
   now = clock_();
   if (now >= next_tick_s_) {
     if (const auto cmd = core_.Tick(now)) PublishMessage(kFeedbackCmdChannel, *cmd, now);

@@ -1,7 +1,5 @@
 #include "steerfeel/lcm/plant_link.h"
 
-#include <poll.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -9,16 +7,10 @@
 #include <stdexcept>
 
 #include "steerfeel/lcm/socket.h"
+#include "steerfeel/lcm/timing.h"
 
 namespace steerfeel::lcmio {
 namespace {
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  const std::size_t k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 
 constexpr std::size_t kMaxLatencySamples = 1u << 20;  // p50/p99 over the first 1 M answers
 
@@ -31,7 +23,6 @@ LcmPlantLink::LcmPlantLink(::lcm::LCM& lcm, const PlantLinkOptions& options,
   subscriptions_.push_back(lcm_.subscribe(kFeedbackCmdChannel, &LcmPlantLink::OnCommand, this));
   subscriptions_.push_back(lcm_.subscribe(kFeelDebugChannel, &LcmPlantLink::OnDebug, this));
   latencies_s_.reserve(1u << 16);
-  period_errors_s_.reserve(4096);
   fd_ = TuneLcmSocket(lcm_);
 }
 
@@ -63,9 +54,7 @@ void LcmPlantLink::SendFrame(const control::SensorFrame& frame) {
   Encode(ToRigState(frame, opt_.lockstep), &rig_bytes_);
   const double now = clock_();
   if (n_.states_sent > 0) {
-    const double err = std::abs((now - last_sent_at_s_) - opt_.period_s);
-    if (period_errors_s_.size() < 65536) period_errors_s_.push_back(err);
-    period_error_max_s_ = std::max(period_error_max_s_, err);
+    period_errors_.Add(std::abs((now - last_sent_at_s_) - opt_.period_s));
   }
   last_sent_ = frame.sequence;
   last_sent_at_s_ = now;
@@ -97,11 +86,7 @@ void LcmPlantLink::PublishStatus(double now_s) {
   s.out_of_order = n_.stale;
   s.unanswerable = n_.unanswerable;
   s.overruns = n_.late;
-  s.period_error_p50_s = Percentile(period_errors_s_, 0.50);
-  s.period_error_p99_s = Percentile(period_errors_s_, 0.99);
-  s.period_error_max_s = period_error_max_s_;
-  period_errors_s_.clear();
-  period_error_max_s_ = 0.0;
+  period_errors_.Report(&s);
   Encode(s, &buf_);
   lcm_.publish(kStatusChannel, buf_.data(), static_cast<unsigned int>(buf_.size()));
   Log(kStatusChannel, buf_.data(), buf_.size(), now_s);
@@ -159,12 +144,11 @@ bool LcmPlantLink::HandleFor(double wait_s) {
   wait_s = std::max(0.0, wait_s);
   if (lcm_.getFileno() != fd_) fd_ = TuneLcmSocket(lcm_);  // reconnected
   if (fd_ < 0) return false;  // tcpq: the hub is not reachable
-  pollfd p{fd_, POLLIN, 0};
-  timespec ts{static_cast<time_t>(wait_s), static_cast<long>((wait_s - std::floor(wait_s)) * 1e9)};
-  const int r = ppoll(&p, 1, &ts, nullptr);
-  if (r < 0) return errno == EINTR;
-  if (r == 0) return true;
-  if (p.revents & (POLLERR | POLLHUP | POLLNVAL)) return false;
+  switch (WaitReadable(fd_, wait_s)) {
+    case WaitResult::kTimeout: return true;
+    case WaitResult::kFailed: return false;
+    case WaitResult::kReadable: break;
+  }
   return lcm_.handle() == 0;
 }
 

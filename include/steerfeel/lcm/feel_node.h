@@ -31,6 +31,7 @@
 #include "steerfeel/control/controller.h"
 #include "steerfeel/lcm/event_log.h"
 #include "steerfeel/lcm/messages.h"
+#include "steerfeel/lcm/timing.h"
 
 namespace lcm {
 class LCM;
@@ -117,8 +118,7 @@ class FeelNodeCore {
   bool ticked_ = false;
   std::int64_t command_sequence_ = 0;
   // Period error of the rig states' arrival (|interval - period|) since the last Status().
-  std::vector<double> period_errors_s_;
-  double period_error_max_s_ = 0.0;
+  PeriodErrorWindow period_errors_;
 };
 
 /// FeelNodeCore on an lcm::LCM: subscribes to the rig and vehicle states, publishes answers,

@@ -24,6 +24,7 @@
 
 #include "steerfeel/lcm/event_log.h"
 #include "steerfeel/lcm/messages.h"
+#include "steerfeel/lcm/timing.h"
 #include "steerfeel/sim/link.h"
 
 namespace lcm {
@@ -106,8 +107,7 @@ class LcmPlantLink final : public sim::Link {
   double latency_max_s_ = 0.0;
   // STEERFEEL_STATUS: the spacing of the states sent against the period, since the last status.
   double next_status_s_ = -1.0;
-  std::vector<double> period_errors_s_;
-  double period_error_max_s_ = 0.0;
+  PeriodErrorWindow period_errors_;
 };
 
 }  // namespace steerfeel::lcmio
