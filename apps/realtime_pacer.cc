@@ -15,7 +15,8 @@ std::int64_t NowNs() {
 
 }  // namespace
 
-RealTimePacer::RealTimePacer(double period_s) : histogram_(kBins, 0) {
+RealTimePacer::RealTimePacer(double period_s, std::int64_t first_paced_tick)
+    : first_paced_tick_(first_paced_tick), histogram_(kBins, 0) {
   if (!(period_s >= 1e-5 && period_s <= 10.0)) {
     throw std::invalid_argument("real-time pacer: period " + std::to_string(period_s) +
                                 " s must be in [10 us, 10 s]");
@@ -24,8 +25,9 @@ RealTimePacer::RealTimePacer(double period_s) : histogram_(kBins, 0) {
 }
 
 bool RealTimePacer::WaitForTick(std::int64_t tick) {
+  if (tick < first_paced_tick_) return false;  // not paced yet
   if (!started_) {
-    // Tick 0 starts now; every later deadline is counted from here.
+    // The first paced tick starts now; every later deadline is counted from here.
     started_ = true;
     epoch_ns_ = NowNs() - tick * period_ns_;
   }
@@ -44,9 +46,9 @@ bool RealTimePacer::WaitForTick(std::int64_t tick) {
   const std::size_t bin = static_cast<std::size_t>(e / 1000);
   ++histogram_[bin < kBins ? bin : kBins - 1];
   ++ticks_;
-  // Tick 0 defines the epoch and cannot be late.
-  if (late && tick > 0) ++overruns_;
-  return late && tick > 0;
+  // The first paced tick defines the epoch and cannot be late.
+  if (late && tick > first_paced_tick_) ++overruns_;
+  return late && tick > first_paced_tick_;
 }
 
 double RealTimePacer::PeriodErrorQuantileUs(double q) const {

@@ -21,7 +21,10 @@ namespace steerfeel::apps {
 class RealTimePacer final : public sim::Pacer {
  public:
   /// @throws std::invalid_argument unless 10 us <= period_s <= 10 s.
-  explicit RealTimePacer(double period_s);
+  /// @param first_paced_tick the tick that starts the clock (its deadline is "now"); ticks
+  /// before it are not paced (steerfeel-plant-node: tick 0 waits for the feel node's first
+  /// answer, so the clock starts at tick 1).
+  explicit RealTimePacer(double period_s, std::int64_t first_paced_tick = 0);
   bool WaitForTick(std::int64_t tick) override;
   /// overruns, ticks, period_error_p50_us, period_error_p99_us, period_error_max_us.
   std::vector<std::pair<std::string, double>> Stats() const override;
@@ -37,6 +40,7 @@ class RealTimePacer final : public sim::Pacer {
   std::int64_t period_ns_;
   std::int64_t epoch_ns_ = 0;
   bool started_ = false;
+  std::int64_t first_paced_tick_ = 0;
   std::int64_t overruns_ = 0;
   std::int64_t ticks_ = 0;
   std::int64_t max_error_ns_ = 0;

@@ -135,7 +135,8 @@ int main(int argc, char** argv) {
   };
   if (realtime) {
     opt.make_pacer = [](double period_s) -> std::unique_ptr<sim::Pacer> {
-      return std::make_unique<apps::RealTimePacer>(period_s);
+      // Tick 0 waits for the feel node's first answer; the clock starts at tick 1.
+      return std::make_unique<apps::RealTimePacer>(period_s, /*first_paced_tick=*/1);
     };
   }
   const bool tty = isatty(STDERR_FILENO);

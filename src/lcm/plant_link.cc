@@ -156,13 +156,16 @@ std::optional<control::ActuatorCommand> LcmPlantLink::ReceiveCommand() {
   if (!error_.empty()) return std::nullopt;
   auto answered = [&] { return pending_ && pending_->answers_sequence == last_sent_; };
   const double start = clock_();
-  if (opt_.lockstep) {
+  if (opt_.lockstep || !any_command_) {
+    // Lockstep, and in real time the first state (the feel node may still be starting; the
+    // real-time clock starts after it): wait for the answer, sending the state again.
     const double limit = any_command_ ? opt_.answer_timeout_s : opt_.startup_timeout_s;
     double next_resend = start + opt_.resend_period_s;
     while (!answered()) {
       const double now = clock_();
       if (now - start > limit) {
-        error_ = "lockstep: no answer from the feel node to state " + std::to_string(last_sent_) +
+        error_ = std::string(opt_.lockstep ? "lockstep" : "real time") +
+                 ": no answer from the feel node to state " + std::to_string(last_sent_) +
                  " within " + std::to_string(limit) + " s (is steerfeel-feel-node running on the "
                  "same LCM URL?)";
         return std::nullopt;
@@ -189,12 +192,7 @@ std::optional<control::ActuatorCommand> LcmPlantLink::ReceiveCommand() {
       error_ = "LCM: the connection failed while waiting for the feel node";
       return std::nullopt;
     }
-    if (!answered() && any_command_) ++n_.late;
-    if (!any_command_ && clock_() - first_sent_at_s_ > opt_.startup_timeout_s) {
-      error_ = "real time: no command from the feel node within " +
-               std::to_string(opt_.startup_timeout_s) + " s (is steerfeel-feel-node running on "
-               "the same LCM URL?)";
-    }
+    if (!answered()) ++n_.late;
   }
   std::optional<control::ActuatorCommand> c = pending_;
   pending_.reset();

@@ -62,5 +62,19 @@ TEST(RealTimePacer, RejectsAPeriodOutsideItsRange) {
   EXPECT_THROW(RealTimePacer(11.0), std::invalid_argument);
 }
 
+TEST(RealTimePacerStart, TicksBeforeTheFirstPacedTickAreNotPacedAndTheClockStartsThere) {
+  // steerfeel-plant-node: tick 0 waits for the feel node (here 60 ms of work); the clock starts
+  // at tick 1, so tick 2 is due 20 ms after tick 1, not 40 ms after tick 0.
+  RealTimePacer p(20e-3, /*first_paced_tick=*/1);
+  EXPECT_FALSE(p.WaitForTick(0));
+  BusyFor(60e-3);
+  EXPECT_FALSE(p.WaitForTick(1));  // starts the clock: never late
+  const double t1 = NowS();
+  EXPECT_FALSE(p.WaitForTick(2));
+  EXPECT_GE(NowS() - t1, 20e-3 - 1e-4);
+  EXPECT_EQ(p.overruns(), 0);
+  EXPECT_EQ(p.ticks(), 2);  // the unpaced tick 0 is not counted
+}
+
 }  // namespace
 }  // namespace steerfeel::apps

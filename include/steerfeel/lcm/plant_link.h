@@ -8,9 +8,10 @@
 //              resend_period_s (over the TCP hub a subscription may reach the hub after the
 //              first messages); no answer within answer_timeout_s (startup_timeout_s for the
 //              first) ends the run with an error naming the wait.
-//   real time: waits at most answer_budget_s for this tick's answer; else the newest command
-//              that has arrived is used (it may answer the previous tick: allowed lag 1).
-//              No command at all within startup_timeout_s is an error.
+//   real time: the first state is answered as in lockstep (the feel node may still be starting;
+//              the plant node's real-time clock starts after it); then each tick waits at most
+//              answer_budget_s for its answer, else the newest command that has arrived is used
+//              (it may answer the previous tick: allowed lag 1).
 // Commands that do not decode, carry non-finite numbers, or answer a state never sent or one
 // older than an answer already taken are counted and dropped. About once a second (and with
 // the first state) the link publishes STEERFEEL_STATUS as node "plant-node".
