@@ -74,6 +74,7 @@
 #include "app_common.h"
 #include "steerfeel/feel/features.h"
 #include "steerfeel/lcm/messages.h"
+#include "steerfeel/lcm/subscribe.h"
 
 namespace {
 
@@ -195,9 +196,11 @@ class Spy {
   /// is never forwarded while the rig state it answers is not (see the unmatched count).
   void Subscribe(lcm::LCM* lcm) {
     for (int i = 0; i < kChannels; ++i) {
-      lcm::Subscription* sub = lcm->subscribe(channels_[i].name, &Spy::OnMessage, this);
+      // Through LCM's C API (lcm/subscribe.h says why).
+      lcm_subscription_t* sub =
+          lcmio::Subscribe<Spy, &Spy::OnMessage>(*lcm, channels_[i].name, this);
       // A slow terminal must not make LCM drop messages the counts are meant to show.
-      if (sub) sub->setQueueCapacity(10000);
+      if (sub) lcm_subscription_set_queue_capacity(sub, 10000);
     }
   }
 

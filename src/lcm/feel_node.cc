@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "steerfeel/lcm/socket.h"
+#include "steerfeel/lcm/subscribe.h"
 #include "steerfeel/lcm/timing.h"
 
 namespace steerfeel::lcmio {
@@ -220,8 +221,9 @@ FeelNode::FeelNode(::lcm::LCM& lcm, FeelNodeCore& core, std::function<double()> 
                    EventLogWriter* log)
     : lcm_(lcm), core_(core), clock_(std::move(clock)), log_(log) {
   if (!lcm_.good()) throw std::runtime_error("LCM is not usable (bad URL or no network)");
-  subscriptions_.push_back(lcm_.subscribe(kRigStateChannel, &FeelNode::OnRig, this));
-  subscriptions_.push_back(lcm_.subscribe(kVehicleStateChannel, &FeelNode::OnVehicle, this));
+  subscriptions_.push_back(Subscribe<FeelNode, &FeelNode::OnRig>(lcm_, kRigStateChannel, this));
+  subscriptions_.push_back(
+      Subscribe<FeelNode, &FeelNode::OnVehicle>(lcm_, kVehicleStateChannel, this));
   fd_ = TuneLcmSocket(lcm_);
   const double now = clock_();
   next_tick_s_ = now + core_.options().period_s;
@@ -229,7 +231,7 @@ FeelNode::FeelNode(::lcm::LCM& lcm, FeelNodeCore& core, std::function<double()> 
 }
 
 FeelNode::~FeelNode() {
-  for (::lcm::Subscription* s : subscriptions_) lcm_.unsubscribe(s);
+  for (lcm_subscription_t* s : subscriptions_) Unsubscribe(lcm_, s);
 }
 
 void FeelNode::Log(const std::string& channel, const void* data, std::size_t size, double now_s) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "steerfeel/lcm/socket.h"
+#include "steerfeel/lcm/subscribe.h"
 #include "steerfeel/lcm/timing.h"
 
 namespace steerfeel::lcmio {
@@ -20,14 +21,16 @@ LcmPlantLink::LcmPlantLink(::lcm::LCM& lcm, const PlantLinkOptions& options,
                            std::function<double()> clock, EventLogWriter* log)
     : lcm_(lcm), opt_(options), clock_(std::move(clock)), log_(log) {
   if (!lcm_.good()) throw std::runtime_error("LCM is not usable (bad URL or no network)");
-  subscriptions_.push_back(lcm_.subscribe(kFeedbackCmdChannel, &LcmPlantLink::OnCommand, this));
-  subscriptions_.push_back(lcm_.subscribe(kFeelDebugChannel, &LcmPlantLink::OnDebug, this));
+  subscriptions_.push_back(
+      Subscribe<LcmPlantLink, &LcmPlantLink::OnCommand>(lcm_, kFeedbackCmdChannel, this));
+  subscriptions_.push_back(
+      Subscribe<LcmPlantLink, &LcmPlantLink::OnDebug>(lcm_, kFeelDebugChannel, this));
   latencies_s_.reserve(1u << 16);
   fd_ = TuneLcmSocket(lcm_);
 }
 
 LcmPlantLink::~LcmPlantLink() {
-  for (::lcm::Subscription* s : subscriptions_) lcm_.unsubscribe(s);
+  for (lcm_subscription_t* s : subscriptions_) Unsubscribe(lcm_, s);
 }
 
 void LcmPlantLink::Log(const std::string& channel, const void* data, std::size_t size,

@@ -35,9 +35,10 @@
 
 namespace lcm {
 class LCM;
-class Subscription;
 struct ReceiveBuffer;
 }  // namespace lcm
+struct _lcm_subscription_t;
+typedef struct _lcm_subscription_t lcm_subscription_t;
 
 namespace steerfeel::lcmio {
 
@@ -155,7 +156,7 @@ class FeelNode {
   std::int8_t reported_state_ = -1;
   int fd_ = -1;
   std::string buf_;
-  std::vector<::lcm::Subscription*> subscriptions_;
+  std::vector<lcm_subscription_t*> subscriptions_;
 };
 
 }  // namespace steerfeel::lcmio

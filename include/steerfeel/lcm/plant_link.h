@@ -30,9 +30,10 @@
 
 namespace lcm {
 class LCM;
-class Subscription;
 struct ReceiveBuffer;
 }  // namespace lcm
+struct _lcm_subscription_t;
+typedef struct _lcm_subscription_t lcm_subscription_t;
 
 namespace steerfeel::lcmio {
 
@@ -90,7 +91,7 @@ class LcmPlantLink final : public sim::Link {
   PlantLinkOptions opt_;
   std::function<double()> clock_;
   EventLogWriter* log_;
-  std::vector<::lcm::Subscription*> subscriptions_;
+  std::vector<lcm_subscription_t*> subscriptions_;
   PlantLinkCounters n_;
   std::string error_;
   int fd_ = -1;
