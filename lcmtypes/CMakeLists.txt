@@ -56,3 +56,5 @@ else()
   set(STEERFEEL_LCM_JAR "" CACHE INTERNAL "the Java types for lcm-spy")
 endif()
 set(STEERFEEL_LCM_CORE_JAR "${LCM_JAR}" CACHE INTERNAL "LCM's own lcm.jar (TCP hub, lcm-spy)")
+# The generated C++ headers go beside include/steerfeel (include/steerfeel/lcm/*.h include them).
+install(DIRECTORY ${cpp_dir}/steerfeel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
