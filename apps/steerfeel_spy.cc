@@ -201,7 +201,12 @@ class Spy {
           lcmio::Subscribe<Spy, &Spy::OnMessage>(*lcm, channels_[i].name, this);
       // A slow terminal must not make LCM drop messages the counts are meant to show.
       if (sub) lcm_subscription_set_queue_capacity(sub, 10000);
+      subscriptions_.push_back(sub);
     }
+    lcm_ = lcm;
+  }
+  ~Spy() {
+    for (lcm_subscription_t* s : subscriptions_) lcmio::Unsubscribe(*lcm_, s);
   }
 
   /// The report: one line per channel, "key=value" separated by single spaces (header).
@@ -224,6 +229,8 @@ class Spy {
   }
 
  private:
+  lcm::LCM* lcm_ = nullptr;
+  std::vector<lcm_subscription_t*> subscriptions_;
   void OnMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     for (int i = 0; i < kChannels; ++i) {
       if (channel != channels_[i].name) continue;
