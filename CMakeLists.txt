@@ -37,7 +37,7 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)  # summary.json (src/sim, used inside only)
 find_package(CLI11 2.1 CONFIG REQUIRED)           # the apps' argument parser (apps/app_common.h)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(ODE IMPORTED_TARGET ode)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)  # the full vehicle (src/plant/ode_vehicle.cc)
 # LCM 1.3.1 (Debian) has no CMake package; its lcm.pc needs glib (libglib2.0-dev).
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 

@@ -1,0 +1,148 @@
+#pragma once
+// Full vehicle on ODE (issue 9): one rigid chassis body (6 degrees of freedom) in an ODE world
+// in double precision, carried by four massless corners. Each corner has a vertical suspension
+// (spring + damper, plus the axle's anti-roll bar) whose force acts on the chassis at the
+// corner, and a contact patch on the flat ground under it with the Magic Formula tyre of
+// tire.h at that corner's normal load, a transient (relaxation-length) lateral slip and a
+// friction ellipse for combined slip. The front road-wheel angles follow the pinion angle
+// through the steering-gear ratio with Ackermann geometry; a speed controller tracks the
+// commanded speed through grip-limited longitudinal tyre forces. Rack load from the two front
+// kingpin moments. Behind the VehicleModel interface (vehicle_model.h), chosen with
+// `vehicle: {model: ode_full, ...}`. Model, parameters and validation: docs/vehicle_ode.md.
+//
+// Frames and signs as vehicle.h (ISO 8855): body x forward, y left, z up; angles and yaw rate
+// positive counter-clockwise seen from above. `rack_load_Nm` is the torque the road puts on the
+// pinion, positive pushing towards a positive (left) pinion angle, as the single-track model's.
+//
+// Integration: a fixed internal sub-step (`substep_s` or less, a whole number per Step's dt)
+// with dWorldStep; no collision, no randomness: same inputs give bitwise the same outputs.
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+#include "steerfeel/plant/standstill.h"
+#include "steerfeel/plant/tire.h"
+#include "steerfeel/plant/vehicle.h"
+#include "steerfeel/plant/vehicle_model.h"
+
+namespace steerfeel::plant {
+
+/// Parameters of the full vehicle. Defaults: Volvo V60 2019 (config/vehicle/v60_ode.yaml holds
+/// the same values with their sources and named assumptions).
+struct OdeVehicleParams {
+  double mass_kg = 1775.0;              // whole car, carried by the chassis body
+  double roll_inertia_kgm2 = 600.0;     // I_xx about the CG
+  double pitch_inertia_kgm2 = 3300.0;   // I_yy
+  double yaw_inertia_kgm2 = 3570.0;     // I_zz
+  double wheelbase_m = 2.872;
+  double cg_to_front_axle_m = 1.206;    // a
+  double cg_to_rear_axle_m = 1.666;     // b; a + b = wheelbase
+  double cg_height_m = 0.55;            // at rest above the ground
+  double front_track_m = 1.59;
+  double rear_track_m = 1.59;
+  double gravity_mps2 = 9.81;
+  double friction_coefficient = 1.0;    // road mu; 1 = dry
+  double steering_gear_ratio = 15.0;    // pinion angle per (mean) road-wheel angle
+  double steering_gear_efficiency = 1.0;
+  double max_road_wheel_angle_rad = 1.2;
+  double ackermann_factor = 1.0;        // 1 = full Ackermann, 0 = parallel steer
+  double front_spring_N_per_m = 34300.0;  // per corner, at the wheel
+  double rear_spring_N_per_m = 33100.0;
+  double front_damper_Ns_per_m = 2520.0;
+  double rear_damper_Ns_per_m = 2110.0;
+  double front_anti_roll_N_per_m = 20000.0;  // force per metre of left-right compression difference
+  double rear_anti_roll_N_per_m = 10000.0;
+  double speed_gain_per_s = 4.0;             // speed controller: F = m (kp e + ki int e)
+  double speed_integral_gain_per_s2 = 2.0;
+  /// Low-speed damping of the transient slip (Pacejka 2012, 7.2.2: the undamped tyre spring at
+  /// vanishing speed): the slip gets -time x v_sy / sigma, weighted 1 at standstill, 0 at and
+  /// above `low_speed_damping_end_mps` (cosine blend).
+  double low_speed_damping_time_s = 0.3;
+  double low_speed_damping_end_mps = 5.0;
+  double max_transient_slip_rad = 0.5;       // the deflection state is clamped (patch slides)
+  double substep_s = 1e-3;                   // largest internal step
+  TireParams front_tire;
+  TireParams rear_tire{.stiffness_factor_B = 16.92,
+                       .shape_factor_C = 1.3,
+                       .peak_factor_D = 1.0,
+                       .curvature_factor_E = -0.59,
+                       .pneumatic_trail_m = 0.035,
+                       .mechanical_trail_m = 0.0,
+                       .trail_zero_slip_ratio = 1.0,
+                       .relaxation_length_m = 0.5};
+  StandstillParams standstill;
+
+  /// @throws std::invalid_argument naming the field ("OdeVehicleParams.mass_kg"), its value
+  /// and the rule broken.
+  void Validate() const;
+};
+
+/// The full vehicle on ODE. One instance owns one ODE world; ODE itself is initialised with
+/// the first instance and closed with the last (reference-counted, thread-safe).
+class OdeFullVehicleModel final : public VehicleModel {
+ public:
+  /// @throws std::invalid_argument if `params` fails Validate(); std::runtime_error if the ODE
+  /// library is not built in double precision or fails to initialise.
+  explicit OdeFullVehicleModel(const OdeVehicleParams& params);
+  ~OdeFullVehicleModel() override;
+  OdeFullVehicleModel(const OdeFullVehicleModel&) = delete;
+  OdeFullVehicleModel& operator=(const OdeFullVehicleModel&) = delete;
+
+  const VehicleOutput& Step(const VehicleInput& in, double dt_s) override;
+  void Reset(double road_wheel_angle_rad, double speed_mps) override;
+  const VehicleOutput& output() const override { return out_; }
+  double steering_gear_ratio() const override { return p_.steering_gear_ratio; }
+  std::string_view model_name() const override { return "ode_full"; }
+  const OdeVehicleParams& params() const { return p_; }
+
+  /// Per-corner state, in the order front-left, front-right, rear-left, rear-right.
+  struct Corner {
+    double normal_load_N = 0.0;
+    double compression_m = 0.0;        // of the spring from its free length
+    double road_wheel_angle_rad = 0.0; // 0 at the rear
+    double transient_slip_rad = 0.0;   // lagged slip angle, + gives a leftward force
+    double lateral_force_N = 0.0;      // wheel frame, + left
+    double longitudinal_force_N = 0.0; // wheel frame, + forward
+  };
+  const std::array<Corner, 4>& corners() const { return corners_; }
+
+  /// Rigid-body state of the chassis (world frame): CG position, velocity, angular velocity.
+  struct BodyState {
+    std::array<double, 3> position_m{};
+    std::array<double, 3> velocity_mps{};
+    std::array<double, 3> angular_velocity_rads{};
+    std::array<double, 9> rotation{};  // row-major, body -> world
+  };
+  BodyState body_state() const;
+  /// Kinetic + gravitational + spring + anti-roll-bar energy [J] (zero potential: CG on the
+  /// ground, springs at their free length). For the energy test.
+  double MechanicalEnergy_J() const;
+  /// Test-only: with false, no tyre forces (lateral nor longitudinal) act: a coasting body on
+  /// its springs.
+  void SetTyreForcesEnabledForTest(bool enabled) { tyre_forces_enabled_ = enabled; }
+  /// Test-only: puts the chassis CG at `height_m` (level, at rest apart from the forward speed
+  /// of the last Reset) to start a bounce.
+  void SetChassisHeightForTest(double height_m);
+
+ private:
+  struct Ode;  // the ODE handles (kept out of this header)
+  void Substep(double pinion_angle_rad, double speed_cmd_mps, double mu, double h);
+  void FillOutput(double mu, double dt_s, std::uint32_t status);
+
+  OdeVehicleParams p_;
+  Ode* ode_ = nullptr;
+  MagicFormulaTire front_;
+  MagicFormulaTire rear_;
+  StandstillFriction standstill_;
+  std::array<Corner, 4> corners_{};
+  std::array<double, 4> free_length_m_{};  // spring free lengths (body level at cg_height)
+  double speed_integral_m_ = 0.0;          // integral of the speed error
+  double heading_rad_ = 0.0;               // unwrapped
+  double last_yaw_rad_ = 0.0;              // wrapped, from the rotation matrix
+  double mean_delta_rad_ = 0.0;
+  bool tyre_forces_enabled_ = true;
+  VehicleOutput out_;
+};
+
+}  // namespace steerfeel::plant

@@ -1,0 +1,406 @@
+// Validation of the full vehicle on ODE (docs/vehicle_ode.md, "Validation"): each check compares
+// against numbers worked out by hand from physics, or against the single-track model
+// (vehicle.h) with the same parameters, never against the ODE model's own equations.
+
+#include "steerfeel/plant/ode_vehicle.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+
+#include <cstdlib>
+#include <new>
+
+#include <gtest/gtest.h>
+#include <ode/memory.h>
+
+#include "steerfeel/plant/vehicle.h"
+
+// Allocation counting for Step: the global operator new of this test binary, and ODE's own
+// allocator (dAlloc/dRealloc, used by dWorldStep's working memory), counted while g_counting.
+namespace {
+bool g_counting = false;
+long g_allocations = 0;
+void* CountingOdeAlloc(dsizeint size) {
+  if (g_counting) ++g_allocations;
+  return std::malloc(size);
+}
+void* CountingOdeRealloc(void* p, dsizeint /*old_size*/, dsizeint size) {
+  if (g_counting) ++g_allocations;
+  return std::realloc(p, size);
+}
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_counting) ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace steerfeel::plant {
+namespace {
+
+constexpr double kDt = 1e-3;  // the rig's 1 kHz
+
+// The single-track model with the parameters the two share. The defaults of both structs are
+// the V60's (config/vehicle/volvo_v60.yaml, v60_ode.yaml); SharedParamsMatch checks they agree.
+VehicleParams MatchingSingleTrack(const OdeVehicleParams& o) {
+  VehicleParams p;
+  p.mass_kg = o.mass_kg;
+  p.yaw_inertia_kgm2 = o.yaw_inertia_kgm2;
+  p.wheelbase_m = o.wheelbase_m;
+  p.cg_to_front_axle_m = o.cg_to_front_axle_m;
+  p.cg_to_rear_axle_m = o.cg_to_rear_axle_m;
+  p.gravity_mps2 = o.gravity_mps2;
+  p.friction_coefficient = o.friction_coefficient;
+  p.steering_gear_ratio = o.steering_gear_ratio;
+  p.steering_gear_efficiency = o.steering_gear_efficiency;
+  p.front_tire = o.front_tire;
+  p.rear_tire = o.rear_tire;
+  p.standstill = o.standstill;
+  return p;
+}
+
+std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+bool SameBits(const VehicleOutput& a, const VehicleOutput& b) {
+  const double fa[] = {a.speed_mps, a.lat_accel_mps2, a.yaw_rate_rads, a.sideslip_rad,
+                       a.slip_front_rad, a.slip_rear_rad, a.x_m, a.y_m, a.heading_rad,
+                       a.road_wheel_angle_rad, a.front_lateral_force_N, a.rear_lateral_force_N,
+                       a.front_axle_load_N, a.front_pneumatic_trail_m, a.aligning_torque_Nm,
+                       a.standstill_torque_Nm, a.kingpin_moment_Nm, a.rack_load_Nm,
+                       a.kinematic_weight};
+  const double fb[] = {b.speed_mps, b.lat_accel_mps2, b.yaw_rate_rads, b.sideslip_rad,
+                       b.slip_front_rad, b.slip_rear_rad, b.x_m, b.y_m, b.heading_rad,
+                       b.road_wheel_angle_rad, b.front_lateral_force_N, b.rear_lateral_force_N,
+                       b.front_axle_load_N, b.front_pneumatic_trail_m, b.aligning_torque_Nm,
+                       b.standstill_torque_Nm, b.kingpin_moment_Nm, b.rack_load_Nm,
+                       b.kinematic_weight};
+  for (std::size_t i = 0; i < std::size(fa); ++i) {
+    if (Bits(fa[i]) != Bits(fb[i])) return false;
+  }
+  return a.status == b.status;
+}
+
+template <class Model>
+VehicleOutput Hold(Model& car, double pinion_rad, double speed_mps, double seconds) {
+  VehicleOutput o = car.output();
+  const int n = static_cast<int>(std::lround(seconds / kDt));
+  for (int i = 0; i < n; ++i) o = car.Step({pinion_rad, speed_mps, 1.0}, kDt);
+  return o;
+}
+
+TEST(OdeVehicle, SharedParamsMatchTheSingleTrackDefaults) {
+  // why: "matching parameters" below means the shared defaults are the V60's in both models.
+  const OdeVehicleParams o;
+  const VehicleParams s;
+  EXPECT_EQ(o.mass_kg, s.mass_kg);
+  EXPECT_EQ(o.yaw_inertia_kgm2, s.yaw_inertia_kgm2);
+  EXPECT_EQ(o.wheelbase_m, s.wheelbase_m);
+  EXPECT_EQ(o.cg_to_front_axle_m, s.cg_to_front_axle_m);
+  EXPECT_EQ(o.steering_gear_ratio, s.steering_gear_ratio);
+  EXPECT_EQ(o.front_tire.stiffness_factor_B, s.front_tire.stiffness_factor_B);
+  EXPECT_EQ(o.rear_tire.stiffness_factor_B, s.rear_tire.stiffness_factor_B);
+}
+
+TEST(OdeVehicle, RejectsBadParamsNamingTheField) {
+  OdeVehicleParams p;
+  p.cg_height_m = -0.1;
+  try {
+    OdeFullVehicleModel car(p);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("OdeVehicleParams.cg_height_m = -0.1"), std::string::npos)
+        << e.what();
+  }
+  p = OdeVehicleParams{};
+  p.front_tire.relaxation_length_m = 0.0;
+  EXPECT_THROW(OdeFullVehicleModel{p}, std::invalid_argument);
+}
+
+TEST(OdeVehicle, Statics_ParkedCarSettlesToWheelLoadsOfItsCgPosition) {
+  // why: a body at rest on four vertical supports: the loads sum to m g and, by the moment
+  // balance about the CG, the front axle carries m g b / L. By hand for the V60 defaults:
+  // m g = 1775 * 9.81 = 17412.75 N; front = 17412.75 * 1.666 / 2.872 = 10100.95 N,
+  // rear = 17412.75 * 1.206 / 2.872 = 7311.80 N; left = right by symmetry.
+  OdeFullVehicleModel car{OdeVehicleParams{}};
+  car.Reset(0.0, 0.0);
+  car.SetChassisHeightForTest(0.55 + 0.03);  // dropped from 3 cm above its rest height
+  Hold(car, 0.0, 0.0, 6.0);
+  const auto& c = car.corners();
+  const double sum = c[0].normal_load_N + c[1].normal_load_N + c[2].normal_load_N +
+                     c[3].normal_load_N;
+  std::printf("statics: sum %.3f N, front %.3f N, rear %.3f N, FL-FR %.2e N\n", sum,
+              c[0].normal_load_N + c[1].normal_load_N, c[2].normal_load_N + c[3].normal_load_N,
+              c[0].normal_load_N - c[1].normal_load_N);
+  EXPECT_NEAR(sum, 17412.75, 0.5);
+  EXPECT_NEAR(c[0].normal_load_N + c[1].normal_load_N, 10100.95, 0.5);
+  EXPECT_NEAR(c[2].normal_load_N + c[3].normal_load_N, 7311.80, 0.5);
+  EXPECT_NEAR(c[0].normal_load_N, c[1].normal_load_N, 0.01);
+  EXPECT_NEAR(c[2].normal_load_N, c[3].normal_load_N, 0.01);
+  EXPECT_NEAR(car.output().front_axle_load_N, 10100.95, 0.5);
+  // And it has not crept: the speed controller and the tyre springs hold it.
+  EXPECT_LT(std::hypot(car.output().x_m, car.output().y_m), 1e-3);
+}
+
+// Coasting at 10 m/s with the tyre forces off, dropped 4 cm onto its springs (heave and, with
+// unequal front and rear corners, pitch): the springs store energy, the dampers take it, nothing
+// adds it.
+// ODE's step is semi-implicit (symplectic) Euler: its energy error is bounded, not drifting,
+// with an amplitude of order omega h times the oscillating energy (Hairer, Lubich & Wanner,
+// Geometric Numerical Integration, ch. IX). The bound used: omega_max h E_osc with omega_max the
+// fastest mode (pitch/heave/roll <= 2 pi 3 Hz) and E_osc the energy of the initial drop.
+double DropEnergy(OdeFullVehicleModel& car, double drop_m) {
+  const double e_rest = car.MechanicalEnergy_J();
+  car.SetChassisHeightForTest(0.55 + drop_m);
+  return car.MechanicalEnergy_J() - e_rest;
+}
+
+TEST(OdeVehicle, Energy_CoastingBounceNeverGainsEnergy) {
+  OdeVehicleParams p;
+  OdeFullVehicleModel car(p);
+  car.SetTyreForcesEnabledForTest(false);
+  car.Reset(0.0, 10.0);
+  const double e_osc = DropEnergy(car, 0.04);
+  const double e0 = car.MechanicalEnergy_J();
+  const double bound = 2.0 * 3.14159 * 3.0 * kDt * e_osc;
+  double e_max = -1e300;
+  double e_prev = e0;
+  double worst_rise = 0.0;
+  for (int i = 0; i < 5000; ++i) {
+    car.Step({0.0, 10.0, 1.0}, kDt);
+    const double e = car.MechanicalEnergy_J();
+    e_max = std::max(e_max, e);
+    worst_rise = std::max(worst_rise, e - e_prev);
+    e_prev = e;
+  }
+  std::printf("energy: E_osc %.3f J, E0 %.6f, max E - E0 %.6g J, worst one-step rise %.3g J, "
+              "final E - E0 %.6g J, bound %.4g J\n",
+              e_osc, e0, e_max - e0, worst_rise, car.MechanicalEnergy_J() - e0, bound);
+  EXPECT_LE(e_max - e0, bound);
+  // Step to step it never rises beyond the rounding of a sum of ~1e5 J: 64 ulp of E0.
+  EXPECT_LE(worst_rise, 64.0 * 2.220446e-16 * e0);
+  // The dampers have taken nearly all of the drop's energy after 5 s (zeta 0.3 at >= 1.3 Hz:
+  // e^(-2 * 0.3 * 2 pi 1.3 * 5) ~ 2e-11 of it left).
+  EXPECT_LT(car.MechanicalEnergy_J() - (e0 - e_osc), 1e-3 * e_osc);
+}
+
+TEST(OdeVehicle, Energy_UndampedBounceStaysWithinTheIntegratorsBound) {
+  OdeVehicleParams p;
+  p.front_damper_Ns_per_m = 0.0;
+  p.rear_damper_Ns_per_m = 0.0;
+  OdeFullVehicleModel car(p);
+  car.SetTyreForcesEnabledForTest(false);
+  car.Reset(0.0, 10.0);
+  const double e_osc = DropEnergy(car, 0.04);
+  const double e0 = car.MechanicalEnergy_J();
+  const double bound = 2.0 * 3.14159 * 3.0 * kDt * e_osc;
+  double dev = 0.0;
+  double e_late = 0.0;
+  for (int i = 0; i < 20000; ++i) {
+    car.Step({0.0, 10.0, 1.0}, kDt);
+    dev = std::max(dev, std::abs(car.MechanicalEnergy_J() - e0));
+    if (i == 19999) e_late = car.MechanicalEnergy_J();
+  }
+  std::printf("undamped: E_osc %.3f J, max |E - E0| %.4g J, E(20 s) - E0 %.4g, bound %.4g J\n",
+              e_osc, dev, e_late - e0, bound);
+  EXPECT_LE(dev, bound);
+}
+
+// Steady cornering at a given pinion angle, after `seconds`.
+template <class Model>
+VehicleOutput Corner(Model& car, double pinion_rad, double speed_mps, double seconds = 8.0) {
+  car.Reset(0.0, speed_mps);
+  // A 0.5 s ramp in (a real driver's input) then hold.
+  const int ramp = 500;
+  for (int i = 1; i <= ramp; ++i) car.Step({pinion_rad * i / ramp, speed_mps, 1.0}, kDt);
+  return Hold(car, pinion_rad, speed_mps, seconds);
+}
+
+TEST(OdeVehicle, QuasiSteadyCornering_LateralAccelerationIsSpeedTimesYawRate) {
+  // why: on a circle at constant speed, the CG's acceleration is v^2 / R = v r (kinematics).
+  OdeFullVehicleModel car{OdeVehicleParams{}};
+  for (double kmh : {40.0, 80.0}) {
+    const double u = kmh / 3.6;
+    const VehicleOutput o = Corner(car, 1.2, u);
+    std::printf("a_y = v r at %.0f km/h: a_y %.5f, v r %.5f m/s^2 (v %.5f)\n", kmh,
+                o.lat_accel_mps2, o.speed_mps * o.yaw_rate_rads, o.speed_mps);
+    EXPECT_NEAR(o.lat_accel_mps2, o.speed_mps * o.yaw_rate_rads,
+                0.005 * std::abs(o.lat_accel_mps2));
+    EXPECT_NEAR(o.speed_mps, u, 0.01 * u);
+  }
+}
+
+// The pinion angle that gives a_y of the single-track model's linear steady state:
+// r = v delta / (L + K v^2), a_y = v r  =>  delta = a_y (L + K v^2) / v^2. K by hand for the
+// V60 defaults: 2.6447e-3 rad/(m/s^2) (test/plant/vehicle_test.cc).
+double PinionFor(double ay, double u) {
+  return 15.0 * ay * (2.872 + 2.6447e-3 * u * u) / (u * u);
+}
+
+TEST(OdeVehicle, LinearRange_SteadyYawRateAndRackLoadWithinTenPercentOfSingleTrack) {
+  const OdeVehicleParams po;
+  OdeFullVehicleModel ode(po);
+  SingleTrackVehicle st(MatchingSingleTrack(po));
+  for (double kmh : {40.0, 80.0, 120.0}) {
+    const double u = kmh / 3.6;
+    const double pinion = PinionFor(2.5, u);  // |a_y| <= 3 m/s^2: the linear range
+    const VehicleOutput a = Corner(ode, pinion, u);
+    const VehicleOutput b = Corner(st, pinion, u);
+    std::printf("linear %.0f km/h, pinion %.4f rad: yaw ode %.5f st %.5f (%.2f %%); rack ode "
+                "%.4f st %.4f N m (%.2f %%); a_y ode %.3f st %.3f\n",
+                kmh, pinion, a.yaw_rate_rads, b.yaw_rate_rads,
+                100.0 * (a.yaw_rate_rads / b.yaw_rate_rads - 1.0), a.rack_load_Nm,
+                b.rack_load_Nm, 100.0 * (a.rack_load_Nm / b.rack_load_Nm - 1.0),
+                a.lat_accel_mps2, b.lat_accel_mps2);
+    ASSERT_LE(std::abs(b.lat_accel_mps2), 3.0);
+    EXPECT_NEAR(a.yaw_rate_rads, b.yaw_rate_rads, 0.10 * std::abs(b.yaw_rate_rads)) << kmh;
+    EXPECT_NEAR(a.rack_load_Nm, b.rack_load_Nm, 0.10 * std::abs(b.rack_load_Nm)) << kmh;
+    // Same sign convention: left steer, the road pushes the pinion back to the right.
+    EXPECT_LT(a.rack_load_Nm, 0.0);
+  }
+}
+
+// 10 % to 90 % rise time of the yaw rate after a pinion step at t = 0.
+template <class Model>
+double RiseTime(Model& car, double pinion_rad, double u, double* overshoot = nullptr) {
+  car.Reset(0.0, u);
+  const int n = 4000;
+  static double r[4000];
+  for (int i = 0; i < n; ++i) r[i] = car.Step({pinion_rad, u, 1.0}, kDt).yaw_rate_rads;
+  const double final_r = r[n - 1];
+  double t10 = -1.0, t90 = -1.0, peak = 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (t10 < 0 && r[i] >= 0.1 * final_r) t10 = (i + 1) * kDt;
+    if (t90 < 0 && r[i] >= 0.9 * final_r) t90 = (i + 1) * kDt;
+    peak = std::max(peak, r[i]);
+  }
+  if (overshoot) *overshoot = peak / final_r - 1.0;
+  return t90 - t10;
+}
+
+TEST(OdeVehicle, StepSteer_YawRateRiseTimeWithinTwentyPercentOfSingleTrack) {
+  const OdeVehicleParams po;
+  OdeFullVehicleModel ode(po);
+  SingleTrackVehicle st(MatchingSingleTrack(po));
+  for (double kmh : {40.0, 80.0}) {
+    const double u = kmh / 3.6;
+    const double pinion = PinionFor(2.0, u);
+    double os_ode = 0.0, os_st = 0.0;
+    const double t_ode = RiseTime(ode, pinion, u, &os_ode);
+    const double t_st = RiseTime(st, pinion, u, &os_st);
+    std::printf("step %.0f km/h: rise ode %.4f s st %.4f s (%.1f %%); overshoot ode %.2f %% st "
+                "%.2f %%\n",
+                kmh, t_ode, t_st, 100.0 * (t_ode / t_st - 1.0), 100.0 * os_ode, 100.0 * os_st);
+    EXPECT_NEAR(t_ode, t_st, 0.20 * t_st) << kmh;
+  }
+}
+
+TEST(OdeVehicle, LowSpeedStepSteer_DoesNotRing) {
+  // A 3 rad pinion step (0.2 rad road wheels) at 0.5 m/s, 1 m/s and walking pace (5 km/h).
+  // By hand, the no-slip (kinematic) yaw rate is r = v tan(delta) / L = v * 0.20271 / 2.872
+  // = 0.070582 v; at a_y = v r <= 0.14 m/s^2 the tyres' slip changes it by K a_y / delta < 0.2 %.
+  OdeFullVehicleModel car{OdeVehicleParams{}};
+  for (double u : {0.5, 1.0, 5.0 / 3.6}) {
+    double overshoot = 0.0;
+    RiseTime(car, 3.0, u, &overshoot);
+    const double r_end = car.output().yaw_rate_rads;
+    std::printf("low-speed step at %.3f m/s: r_end %.5f rad/s (kinematic %.5f), overshoot "
+                "%.3f %%\n",
+                u, r_end, 0.070582 * u, 100.0 * overshoot);
+    EXPECT_NEAR(r_end, 0.070582 * u, 0.02 * 0.070582 * u) << u;
+    // A car rolling at walking pace follows its wheels: the kinematic response has no
+    // overshoot at all (and the single-track model runs kinematic here). The bound is that of a
+    // well-damped second-order mode (zeta >= 0.7: 4.6 %): more would be ringing.
+    EXPECT_LT(overshoot, 0.046) << u;
+  }
+}
+
+TEST(OdeVehicle, Determinism_TwoRunsAreBitwiseEqual) {
+  OdeFullVehicleModel a{OdeVehicleParams{}};
+  OdeFullVehicleModel b{OdeVehicleParams{}};
+  a.Reset(0.0, 15.0);
+  b.Reset(0.0, 15.0);
+  for (int i = 0; i < 4000; ++i) {
+    const double t = i * kDt;
+    const VehicleInput in{2.0 * std::sin(2.0 * t), 15.0 + 5.0 * std::sin(0.5 * t), 1.0};
+    ASSERT_TRUE(SameBits(a.Step(in, kDt), b.Step(in, kDt))) << "step " << i;
+  }
+  // And after a Reset, the same run again from the first instance.
+  OdeFullVehicleModel c{OdeVehicleParams{}};
+  c.Reset(0.0, 15.0);
+  a.Reset(0.0, 15.0);
+  for (int i = 0; i < 1000; ++i) {
+    const VehicleInput in{1.0, 15.0, 1.0};
+    ASSERT_TRUE(SameBits(a.Step(in, kDt), c.Step(in, kDt))) << "after reset, step " << i;
+  }
+}
+
+TEST(OdeVehicle, NonFiniteInput_FlaggedAndStateUntouched) {
+  OdeFullVehicleModel car{OdeVehicleParams{}};
+  car.Reset(0.0, 20.0);
+  Hold(car, 1.0, 20.0, 1.0);
+  const VehicleOutput before = car.output();
+  const auto body = car.body_state();
+  const VehicleOutput& o = car.Step({std::nan(""), 20.0, 1.0}, kDt);
+  EXPECT_EQ(o.status & kVehicleNonFiniteInput, kVehicleNonFiniteInput);
+  EXPECT_EQ(o.rack_load_Nm, 0.0);
+  EXPECT_EQ(car.Step({1.0, 20.0, 1.0}, std::nan("")).status, kVehicleNonFiniteInput);
+  EXPECT_EQ(car.Step({1.0, 20.0, 1.0}, -kDt).status, kVehicleNonFiniteInput);
+  EXPECT_EQ(Bits(car.body_state().position_m[0]), Bits(body.position_m[0]));
+  EXPECT_EQ(Bits(car.body_state().velocity_mps[1]), Bits(body.velocity_mps[1]));
+  EXPECT_EQ(Bits(o.x_m), Bits(before.x_m));
+  // The next good step carries on.
+  EXPECT_EQ(car.Step({1.0, 20.0, 1.0}, kDt).status, kVehicleOk);
+}
+
+TEST(OdeVehicle, StepNeverAllocates) {
+  // why: VehicleModel's contract (vehicle_model.h): the real-time step never allocates.
+  OdeFullVehicleModel car{OdeVehicleParams{}};
+  car.Reset(0.0, 10.0);
+  dSetAllocHandler(&CountingOdeAlloc);
+  dSetReallocHandler(&CountingOdeRealloc);
+  g_allocations = 0;
+  g_counting = true;
+  for (int i = 0; i < 3000; ++i) {
+    const double t = i * kDt;
+    car.Step({3.0 * std::sin(3.0 * t), 10.0 - 3.0 * t, 1.0}, (i % 3 + 1) * kDt);
+  }
+  car.Step({std::nan(""), 1.0, 1.0}, kDt);
+  car.Reset(0.1, 5.0);
+  car.Step({1.0, 5.0, 1.0}, kDt);
+  const long in_steps = g_allocations;
+  // The counter does see allocations: building a model makes some (C++ and ODE).
+  { OdeFullVehicleModel another{OdeVehicleParams{}}; }
+  g_counting = false;
+  dSetAllocHandler(nullptr);
+  dSetReallocHandler(nullptr);
+  EXPECT_EQ(in_steps, 0);
+  EXPECT_GT(g_allocations, 0);
+}
+
+TEST(OdeVehicle, WholeNumberOfSubstepsForAnyDt) {
+  // why: 2 ms in one call must equal two 1 ms calls of the same input exactly (the sub-step is
+  // substep_s = 1 ms either way), apart from the once-per-call standstill and output update.
+  OdeFullVehicleModel a{OdeVehicleParams{}};
+  OdeFullVehicleModel b{OdeVehicleParams{}};
+  a.Reset(0.0, 20.0);
+  b.Reset(0.0, 20.0);
+  for (int i = 0; i < 500; ++i) {
+    a.Step({1.0, 20.0, 1.0}, 2 * kDt);
+    b.Step({1.0, 20.0, 1.0}, kDt);
+    b.Step({1.0, 20.0, 1.0}, kDt);
+  }
+  EXPECT_EQ(Bits(a.output().x_m), Bits(b.output().x_m));
+  EXPECT_EQ(Bits(a.output().yaw_rate_rads), Bits(b.output().yaw_rate_rads));
+}
+
+}  // namespace
+}  // namespace steerfeel::plant
