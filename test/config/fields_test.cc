@@ -267,6 +267,7 @@ TEST(FieldList, CoversEveryMemberOfEveryStruct) {
   EXPECT_TRUE(ListCoversStruct<plant::TireParams>(8));
   EXPECT_TRUE(ListCoversStruct<plant::StandstillParams>(6));
   EXPECT_TRUE(ListCoversStruct<plant::VehicleParams>(16));
+  EXPECT_TRUE(ListCoversStruct<plant::OdeVehicleParams>(31));
 }
 
 TEST(FieldList, LayoutCheckCatchesAMissingMember) {
@@ -310,6 +311,9 @@ TEST(RoundTrip, DefaultsComeBackBitwise) {
                      plant::RigParams{});
   ExpectBitwiseEqual(LoadVehicleParams(Write("vehicle.yaml", ToYaml(plant::VehicleParams{}))),
                      plant::VehicleParams{});
+  ExpectBitwiseEqual(
+      LoadOdeVehicleParams(Write("vehicle_ode.yaml", ToYaml(plant::OdeVehicleParams{}))),
+      plant::OdeVehicleParams{});
 }
 
 TEST(RoundTrip, ShippedFilesComeBackBitwise) {
@@ -325,11 +329,17 @@ TEST(RoundTrip, ShippedFilesComeBackBitwise) {
     ++files;
   }
   for (const auto& f : ShippedFiles("vehicle")) {
-    const plant::VehicleParams p = LoadVehicleParams(f);
-    ExpectBitwiseEqual(LoadVehicleParams(Write("vehicle.yaml", ToYaml(p))), p);
+    if (f.ends_with("_ode.yaml")) {  // the full vehicle on ODE (plant::OdeVehicleParams)
+      const plant::OdeVehicleParams p = LoadOdeVehicleParams(f);
+      ExpectBitwiseEqual(LoadOdeVehicleParams(Write("vehicle_ode.yaml", ToYaml(p))), p);
+    } else {
+      const plant::VehicleParams p = LoadVehicleParams(f);
+      ExpectBitwiseEqual(LoadVehicleParams(Write("vehicle.yaml", ToYaml(p))), p);
+    }
     ++files;
   }
-  EXPECT_GE(files, 4);  // thesis.yaml, thesis_rig.yaml, volvo_v60.yaml, rajamani_sedan.yaml
+  // thesis.yaml, thesis_rig.yaml, volvo_v60.yaml, rajamani_sedan.yaml, v60_ode.yaml
+  EXPECT_GE(files, 5);
 }
 
 template <class P>

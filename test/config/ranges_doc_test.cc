@@ -66,5 +66,11 @@ TEST(RangesDoc, EveryVehicleFieldHasARow) {
              FieldPaths(plant::VehicleParams{}));
 }
 
+TEST(RangesDoc, EveryOdeVehicleFieldHasARow) {
+  ExpectRows(
+      "### Full vehicle on ODE (`plant::OdeVehicleParams`, config/vehicle/v60_ode.yaml)",
+      FieldPaths(plant::OdeVehicleParams{}));
+}
+
 }  // namespace
 }  // namespace steerfeel::config

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "steerfeel/feel/feel_params.h"
+#include "steerfeel/plant/ode_vehicle.h"
 #include "steerfeel/plant/rig.h"
 #include "steerfeel/plant/vehicle.h"
 
@@ -265,6 +266,41 @@ void VisitFields(plant::VehicleParams& p, V& v) {
   v("kinematic_blend_high_mps", p.kinematic_blend_high_mps);
   v("relaxation_min_speed_mps", p.relaxation_min_speed_mps);
   v("max_road_wheel_angle_rad", p.max_road_wheel_angle_rad);
+  v("front_tire", p.front_tire);
+  v("rear_tire", p.rear_tire);
+  v("standstill", p.standstill);
+}
+
+template <class V>
+void VisitFields(plant::OdeVehicleParams& p, V& v) {
+  v("mass_kg", p.mass_kg);
+  v("roll_inertia_kgm2", p.roll_inertia_kgm2);
+  v("pitch_inertia_kgm2", p.pitch_inertia_kgm2);
+  v("yaw_inertia_kgm2", p.yaw_inertia_kgm2);
+  v("wheelbase_m", p.wheelbase_m);
+  v("cg_to_front_axle_m", p.cg_to_front_axle_m);
+  v("cg_to_rear_axle_m", p.cg_to_rear_axle_m);
+  v("cg_height_m", p.cg_height_m);
+  v("front_track_m", p.front_track_m);
+  v("rear_track_m", p.rear_track_m);
+  v("gravity_mps2", p.gravity_mps2);
+  v("friction_coefficient", p.friction_coefficient);
+  v("steering_gear_ratio", p.steering_gear_ratio);
+  v("steering_gear_efficiency", p.steering_gear_efficiency);
+  v("max_road_wheel_angle_rad", p.max_road_wheel_angle_rad);
+  v("ackermann_factor", p.ackermann_factor);
+  v("front_spring_N_per_m", p.front_spring_N_per_m);
+  v("rear_spring_N_per_m", p.rear_spring_N_per_m);
+  v("front_damper_Ns_per_m", p.front_damper_Ns_per_m);
+  v("rear_damper_Ns_per_m", p.rear_damper_Ns_per_m);
+  v("front_anti_roll_N_per_m", p.front_anti_roll_N_per_m);
+  v("rear_anti_roll_N_per_m", p.rear_anti_roll_N_per_m);
+  v("speed_gain_per_s", p.speed_gain_per_s);
+  v("speed_integral_gain_per_s2", p.speed_integral_gain_per_s2);
+  v("low_speed_damping_time_s", p.low_speed_damping_time_s);
+  v("low_speed_damping_end_mps", p.low_speed_damping_end_mps);
+  v("max_transient_slip_rad", p.max_transient_slip_rad);
+  v("substep_s", p.substep_s);
   v("front_tire", p.front_tire);
   v("rear_tire", p.rear_tire);
   v("standstill", p.standstill);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "steerfeel/config/yaml_util.h"
+#include "steerfeel/plant/ode_vehicle.h"
 #include "steerfeel/plant/vehicle.h"
 
 namespace steerfeel::config {
@@ -34,5 +35,12 @@ std::vector<std::string> FieldPaths(const plant::VehicleParams& params);
 /// Validates `params`; a broken rule becomes ConfigError "FILE:LINE: PATH.FIELD = VALUE: RULE"
 /// with the line of FIELD's key in `reader`'s map (the nearest enclosing map's if not there).
 void ValidateAt(const MapReader& reader, const plant::VehicleParams& params);
+
+// The same for the full vehicle on ODE (plant::OdeVehicleParams, config/vehicle/v60_ode.yaml).
+plant::OdeVehicleParams LoadOdeVehicleParams(const std::string& file);
+void ApplyVehicleYaml(MapReader& reader, plant::OdeVehicleParams& params);
+YAML::Node ToYaml(const plant::OdeVehicleParams& params);
+std::vector<std::string> FieldPaths(const plant::OdeVehicleParams& params);
+void ValidateAt(const MapReader& reader, const plant::OdeVehicleParams& params);
 
 }  // namespace steerfeel::config
