@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "steerfeel/plant/ode_vehicle.h"
+
 namespace steerfeel::sim {
 namespace {
 
@@ -83,8 +85,11 @@ std::unique_ptr<plant::VehicleModel> MakeVehicle(const Scenario& sc) {
   if (sc.vehicle_model == "single_track") {
     return std::make_unique<plant::SingleTrackVehicleModel>(sc.vehicle);
   }
+  if (sc.vehicle_model == "ode_full") {
+    return std::make_unique<plant::OdeFullVehicleModel>(sc.ode_vehicle);
+  }
   throw std::invalid_argument("vehicle.model = '" + sc.vehicle_model +
-                              "': unknown model (known: single_track)");
+                              "': unknown model (known: single_track, ode_full)");
 }
 
 // ---------------------------------------------------------------------------------------------

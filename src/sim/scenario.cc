@@ -369,20 +369,30 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
   {  // vehicle
     MapReader v = r.Sub("vehicle");
     v.Read("model", s.vehicle_model);
-    if (s.vehicle_model != "single_track") {
-      v.Fail("model", v.Child("model"), "unknown vehicle model (known: single_track)");
+    if (s.vehicle_model != "single_track" && s.vehicle_model != "ode_full") {
+      v.Fail("model", v.Child("model"), "unknown vehicle model (known: single_track, ode_full)");
     }
+    const bool ode = s.vehicle_model == "ode_full";
     std::string params;
     v.Read("params", params);
     if (!params.empty()) {
       detail::CheckParamsFile(v, "params", Resolve(file, params));
-      s.vehicle = config::LoadVehicleParams(Resolve(file, params));
+      if (ode) {
+        s.ode_vehicle = config::LoadOdeVehicleParams(Resolve(file, params));
+      } else {
+        s.vehicle = config::LoadVehicleParams(Resolve(file, params));
+      }
     }
     if (v.Has("set")) {
       MapReader set = v.Sub("set");
-      config::ApplyVehicleYaml(set, s.vehicle);
+      if (ode) {
+        config::ApplyVehicleYaml(set, s.ode_vehicle);
+      } else {
+        config::ApplyVehicleYaml(set, s.vehicle);
+      }
       set.Finish();
     }
+
     if (v.Has("friction_coefficient")) {
       v.Fail("friction_coefficient", v.Child("friction_coefficient"),
              "moved to road.friction_coefficient (one road mu for the vehicle and the generator)");
@@ -399,6 +409,7 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
     v.Finish();
     try {
       s.vehicle.Validate();
+      if (ode) s.ode_vehicle.Validate();
     } catch (const std::invalid_argument& e) {
       throw ConfigError(file + ": vehicle: " + e.what());
     }
@@ -476,6 +487,7 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
       }
     }
     s.vehicle.friction_coefficient = mu;
+    s.ode_vehicle.friction_coefficient = mu;
     // The generator's mu follows the road unless the scenario gives the generator its own (a
     // mis-estimated mu): feel.set.understeer.friction_coefficient.
     const bool feel_mu_given =
@@ -483,6 +495,7 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
     if (!feel_mu_given) s.feel.understeer.friction_coefficient = mu;
     try {
       s.vehicle.Validate();
+      s.ode_vehicle.Validate();
       s.rig.Validate();
     } catch (const std::invalid_argument& e) {
       throw ConfigError(file + ": road: " + e.what());
@@ -583,7 +596,8 @@ std::string ResolvedScenarioYaml(const Scenario& sc) {
   // Vehicle: the model, the speed as given, every parameter but the road's mu.
   YAML::Node vehicle = MapWithout(FindPath(src, {"vehicle"}), {"params", "set"});
   vehicle["model"] = sc.vehicle_model;
-  YAML::Node vset = config::ToYaml(sc.vehicle);
+  YAML::Node vset =
+      sc.vehicle_model == "ode_full" ? config::ToYaml(sc.ode_vehicle) : config::ToYaml(sc.vehicle);
   vset.remove("friction_coefficient");
   vehicle["set"] = vset;
   out["vehicle"] = vehicle;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -323,6 +324,18 @@ TEST(Runner, AFaultFailsTheRunEvenWithoutExpectations) {
   const RunResult r = RunScenario(s, "", opt);
   EXPECT_FALSE(r.passed);
   EXPECT_NE(r.fault.find("feel_fault"), std::string::npos) << r.fault;
+}
+
+TEST(Engine, MakeVehiclePicksTheModelTheScenarioNames) {
+  Scenario sc;
+  EXPECT_EQ(MakeVehicle(sc)->model_name(), "single_track");
+  sc.vehicle_model = "ode_full";
+  sc.ode_vehicle.steering_gear_ratio = 16.0;
+  const auto v = MakeVehicle(sc);
+  EXPECT_EQ(v->model_name(), "ode_full");
+  EXPECT_EQ(v->steering_gear_ratio(), 16.0);  // its own parameters, not the single-track's
+  sc.vehicle_model = "magic_carpet";
+  EXPECT_THROW(MakeVehicle(sc), std::invalid_argument);
 }
 
 TEST(Runner, TheResolvedScenarioReproducesTheRunBitwise) {

@@ -166,6 +166,40 @@ TEST(Scenario, VehicleModelIsChecked) {
                config::ConfigError);
 }
 
+TEST(Scenario, OdeFullReadsItsOwnParamsFileSetAndTheRoadsMu) {
+  const std::string f = Write(
+      "ode_full.yaml",
+      "vehicle:\n"
+      "  model: ode_full\n"
+      "  params: " STEERFEEL_SOURCE_DIR "/config/vehicle/v60_ode.yaml\n"
+      "  set: {cg_height_m: 0.6, front_tire: {peak_factor_D: 0.9}}\n"
+      "road: {friction_coefficient: 0.3}\n");
+  const Scenario s = LoadScenario(f);
+  EXPECT_EQ(s.vehicle_model, "ode_full");
+  EXPECT_EQ(s.ode_vehicle.cg_height_m, 0.6);               // the override
+  EXPECT_EQ(s.ode_vehicle.front_tire.peak_factor_D, 0.9);
+  EXPECT_EQ(s.ode_vehicle.front_track_m, 1.59);            // from the params file
+  EXPECT_EQ(s.ode_vehicle.friction_coefficient, 0.3);      // the road's
+  EXPECT_EQ(s.vehicle.friction_coefficient, 0.3);          // the generator's estimate reads it
+  // The resolved scenario writes the full vehicle's parameters and loads back to the same.
+  const Scenario again = LoadScenario(Write("ode_again.yaml", ResolvedScenarioYaml(s)));
+  EXPECT_EQ(again.vehicle_model, "ode_full");
+  EXPECT_EQ(again.ode_vehicle.cg_height_m, 0.6);
+  EXPECT_EQ(again.ode_vehicle.front_tire.peak_factor_D, 0.9);
+  EXPECT_EQ(again.ode_vehicle.friction_coefficient, 0.3);
+}
+
+TEST(Scenario, OdeFullErrorsNameFileLineAndField) {
+  // A single-track field is unknown to the full vehicle, and the reverse.
+  ExpectError(Write("ode_bad_key.yaml", "vehicle:\n  model: ode_full\n  set: {kinematic_blend_low_mps: 1}\n"),
+              {"ode_bad_key.yaml:3", "kinematic_blend_low_mps"});
+  ExpectError(Write("st_bad_key.yaml", "vehicle:\n  set: {cg_height_m: 0.5}\n"),
+              {"st_bad_key.yaml:2", "cg_height_m"});
+  // A broken rule names the field and its value.
+  ExpectError(Write("ode_bad_value.yaml", "vehicle:\n  model: ode_full\n  set: {front_track_m: -1}\n"),
+              {"ode_bad_value.yaml", "front_track_m", "-1"});
+}
+
 // Issue 10: a name becomes a folder under OUT, so it may not leave OUT or name OUT itself.
 TEST(Scenario, NamesThatWouldLeaveTheOutputFolderAreRefusedNamingFileLineAndName) {
   for (const std::string& bad : std::vector<std::string>{"../x", "a/b", "/abs", ".", "..", "a b", "x\\y", "$(touch P)",

@@ -16,6 +16,7 @@
 
 #include "steerfeel/feel/feel_params.h"
 #include "steerfeel/plant/driver.h"
+#include "steerfeel/plant/ode_vehicle.h"
 #include "steerfeel/plant/rig.h"
 #include "steerfeel/plant/vehicle.h"
 
@@ -70,14 +71,19 @@ struct Scenario {
   /// Transport delay of the link in each direction, a whole number of controller periods
   /// (`link: {delay_s: ...}`); 0 = none.
   double link_delay_s = 0.0;
-  /// `vehicle: {model: ...}`: which vehicle model runs behind the vehicle interface.
+  /// `vehicle: {model: ...}`: which vehicle model runs behind the vehicle interface:
+  /// "single_track" (params in `vehicle`) or "ode_full" (params in `ode_vehicle`).
   std::string vehicle_model = "single_track";
 
   double controller_period() const { return controller_period_s > 0 ? controller_period_s : dt_s; }
 
   feel::FeelParams feel;
   plant::RigParams rig;
+  /// The single-track model's parameters; its friction_coefficient is the road's mu for
+  /// every model (road.friction_coefficient).
   plant::VehicleParams vehicle;
+  /// The full vehicle's parameters (vehicle_model "ode_full"); friction_coefficient = the road's.
+  plant::OdeVehicleParams ode_vehicle;
   Profile speed_mps{0.0};
   Profile zero_torque_shift_rad{0.0};
   double initial_wheel_angle_rad = 0.0;
