@@ -15,3 +15,9 @@ add_test(NAME sim.thesis_suite
   COMMAND steerfeel-sim "${PROJECT_SOURCE_DIR}/scenarios/thesis" -o "${CMAKE_BINARY_DIR}/thesis-out"
           --no-plots)
 set_tests_properties(sim.thesis_suite PROPERTIES TIMEOUT 1500)
+
+# The full vehicle on ODE: every scenario under scenarios/ode must meet its expectations.
+add_test(NAME sim.ode_suite
+  COMMAND steerfeel-sim "${PROJECT_SOURCE_DIR}/scenarios/ode" -o "${CMAKE_BINARY_DIR}/ode-out"
+          --no-plots)
+set_tests_properties(sim.ode_suite PROPERTIES TIMEOUT 300)
