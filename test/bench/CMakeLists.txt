@@ -9,3 +9,7 @@ target_compile_definitions(bench_sim PRIVATE STEERFEEL_SOURCE_DIR="${PROJECT_SOU
 add_executable(bench_record record_bench.cc)
 target_link_libraries(bench_record PRIVATE steerfeel_sim benchmark::benchmark steerfeel_options)
 target_compile_definitions(bench_record PRIVATE STEERFEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_ode ode_bench.cc)
+target_link_libraries(bench_ode PRIVATE steerfeel_sim benchmark::benchmark steerfeel_options)
+target_compile_definitions(bench_ode PRIVATE STEERFEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
