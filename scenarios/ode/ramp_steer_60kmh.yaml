@@ -12,11 +12,13 @@ notes: >-
   peak slip), and each tyre's is proportional to its load, so the axle's cannot exceed that by
   more than the longitudinal load transfer (pitch: m a_x h / L, 1 % per 0.3 m/s^2 of a_x).
   Generator numbers as the thesis scenario: x_slipStart = 1.521 rad, curve peak 4.184 N m.
-  Not expected: r <= a_y / v. At the limit (11.5-12.5 s) the sideslip swings from +0.005 to
-  -0.024 rad (the rear tyres, which share the speed controller's drive force, reach their
-  friction circles: limit oversteer), so the turn is not quasi-steady and the yaw rate exceeds
-  a_y / v by up to 2 % (0.585 rad/s at a_y = 9.50 m/s^2, v = 16.57 m/s): the bound would not be
-  physics there. The single-track model, whose speed is prescribed, shows no such swing.
+  Not expected: r <= a_y / v (quasi-steady turn). Near the limit the sideslip keeps growing,
+  from +0.002 rad at 8 s to -0.024 rad at 12 s (beta' < 0, so r = a_y / v - beta' > a_y / v): the
+  rear tyres, which also carry the speed controller's drive force (up to ~1.5 kN against the
+  steered wheels' drag), reach their friction circles too, and the speed sags to 16.39 m/s. The
+  yaw rate peaks at 0.585 rad/s (a_y = 9.50 m/s^2, v = 16.57 m/s), 1.4 % above 9.622 / 16.667:
+  the bound is not physics there. The single-track model (speed prescribed, front-limited) peaks
+  at 0.5605 rad/s, a_y 9.33 m/s^2, on the same ramp.
 duration_s: 17
 seed: 1
 vehicle:
