@@ -29,10 +29,11 @@ front_damper_Ns_per_m: 2520   # 2 * 0.3 * sqrt(34300 * 514.8) = 2,522 N s/m
 rear_damper_Ns_per_m: 2110    # 2 * 0.3 * sqrt(33100 * 372.7) = 2,107 N s/m
 front_anti_roll_N_per_m: 20000 # assumption: front bar about 60 % of the front springs' roll stiffness, more front roll stiffness (understeer) as usual
 rear_anti_roll_N_per_m: 10000  # assumption: a lighter rear bar
-# Speed controller (an idealised drive/brake actuator): F = m (kp e + ki int e).
+# Speed controller (an idealised drive/brake actuator): F = m (a_cmd + kp e + ki int e), a_cmd the
+# command's slope (feedforward); commanded to stand still, a brake F = -m kp u.
 speed_gain_per_s: 4.0          # model choice: 0.25 s speed time constant, far below a manoeuvre's duration
 speed_integral_gain_per_s2: 2.0 # model choice: removes the steady error from the steered wheels' drag (zeta ~ 1.4, no overshoot)
-# Transient slip: low-speed damping of the tyre spring (Pacejka 2012, 7.2.2).
+# Transient slip: low-speed damping of the tyre spring (an artificial damping at vanishing speed, as Pacejka 2012, ch. 7, discusses for the string model; no measured value: a model choice).
 low_speed_damping_time_s: 0.3  # model choice: without it a pinion step at walking pace (5 km/h) overshoots the yaw rate by 76 %, the relaxation-length model's lightly damped tyre-spring mode; 0.3 s brings it below 2 % (the kinematic car, which a car at walking pace follows, has none); the parked car's lateral tyre mode is then over-damped
 low_speed_damping_end_mps: 5.0 # model choice: faded out (cosine) by 18 km/h, well below the 40-120 km/h of the validation against the single-track model
 max_transient_slip_rad: 0.5    # model choice: beyond any force peak (0.1-0.2 rad); the patch slides there

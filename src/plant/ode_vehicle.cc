@@ -180,7 +180,7 @@ OdeFullVehicleModel::OdeFullVehicleModel(const OdeVehicleParams& params)
   }
   // One warm-up step so ODE reserves its step memory here, not in the first Step().
   Reset(0.0, 0.0);
-  Substep(0.0, 0.0, p_.friction_coefficient, p_.substep_s);
+  Substep(0.0, 0.0, 0.0, true, p_.friction_coefficient, p_.substep_s);
   Reset(0.0, 0.0);
 }
 
@@ -207,6 +207,7 @@ void OdeFullVehicleModel::Reset(double road_wheel_angle_rad, double speed_mps) {
   dBodySetForce(ode_->body, 0.0, 0.0, 0.0);
   dBodySetTorque(ode_->body, 0.0, 0.0, 0.0);
   speed_integral_m_ = 0.0;
+  last_speed_cmd_mps_ = u;
   heading_rad_ = 0.0;
   last_yaw_rad_ = 0.0;
   mean_delta_rad_ = delta;
@@ -270,8 +271,8 @@ double OdeFullVehicleModel::MechanicalEnergy_J() const {
   return e;
 }
 
-void OdeFullVehicleModel::Substep(double pinion_angle_rad, double speed_cmd_mps, double mu,
-                                  double h) {
+void OdeFullVehicleModel::Substep(double pinion_angle_rad, double speed_cmd_mps,
+                                  double accel_cmd_mps2, bool hold, double mu, double h) {
   dBodyID body = ode_->body;
   const double m = p_.mass_kg;
   const dReal* R = dBodyGetRotation(body);
@@ -323,18 +324,28 @@ void OdeFullVehicleModel::Substep(double pinion_angle_rad, double speed_cmd_mps,
   }
 
   // Speed controller (an idealised drive/brake actuator): the total longitudinal force,
-  // shared by the corners in proportion to their normal loads.
+  // shared by the corners in proportion to their normal loads: the commanded acceleration (the
+  // command's slope over the Step) as feedforward plus PI on the speed error. Commanded to
+  // stand still (`hold`), it is a brake: it opposes the motion and never drives the car
+  // backwards.
   const dReal* v = dBodyGetLinearVel(body);
   const double u = v[0] * cpsi + v[1] * spsi;
   const double err = speed_cmd_mps - u;
-  speed_integral_m_ += err * h;
-  // Anti-windup: the integral's force stays within what the road can give (mu g m).
-  const double i_max = p_.speed_integral_gain_per_s2 > 0.0
-                           ? std::max(mu, 0.05) * p_.gravity_mps2 / p_.speed_integral_gain_per_s2
-                           : 0.0;
-  speed_integral_m_ = std::clamp(speed_integral_m_, -i_max, i_max);
-  const double fx_total =
-      m * (p_.speed_gain_per_s * err + p_.speed_integral_gain_per_s2 * speed_integral_m_);
+  double fx_total = 0.0;
+  if (hold) {
+    speed_integral_m_ = 0.0;
+    fx_total = -m * p_.speed_gain_per_s * u;
+  } else {
+    speed_integral_m_ += err * h;
+    // Anti-windup: the integral's force stays within what the road can give (mu g m).
+    const double i_max =
+        p_.speed_integral_gain_per_s2 > 0.0
+            ? std::max(mu, 0.05) * p_.gravity_mps2 / p_.speed_integral_gain_per_s2
+            : 0.0;
+    speed_integral_m_ = std::clamp(speed_integral_m_, -i_max, i_max);
+    fx_total = m * (accel_cmd_mps2 + p_.speed_gain_per_s * err +
+                    p_.speed_integral_gain_per_s2 * speed_integral_m_);
+  }
 
   for (int i = 0; i < 4; ++i) {
     Corner& c = corners_[i];
@@ -352,7 +363,7 @@ void OdeFullVehicleModel::Substep(double pinion_angle_rad, double speed_cmd_mps,
     const double vx = pv[0] * cw + pv[1] * sw;
     const double vy = -pv[0] * sw + pv[1] * cw;
     const double avx = std::abs(vx);
-    // Transient slip as the tyre's lateral deflection over sigma (Pacejka 2012, 7.2):
+    // Transient slip as the tyre's lateral deflection over sigma (Pacejka 2012, ch. 7):
     // sigma d(alpha')/dt + |v_x| alpha' = -v_sy, integrated exactly for the held v_sy.
     const double x = avx * h / sigma;
     const double decay = std::exp(-x);
@@ -407,7 +418,16 @@ const VehicleOutput& OdeFullVehicleModel::Step(const VehicleInput& in, double dt
     }
     const int n = std::max(1, static_cast<int>(n_real));
     const double h = dt_s / n;
-    for (int k = 0; k < n; ++k) Substep(in.pinion_angle_rad, in.speed_mps, mu, h);
+    // The command ramps from the last Step's to this one over dt: the feedforward is its slope
+    // and each sub-step tracks the ramp's value at its start (the car, accelerated by the
+    // feedforward, is there), so a speed ramp is followed without a lag.
+    const double from = last_speed_cmd_mps_;
+    const double accel = (in.speed_mps - from) / dt_s;
+    last_speed_cmd_mps_ = in.speed_mps;
+    const bool hold = in.speed_mps == 0.0 && accel == 0.0;
+    for (int k = 0; k < n; ++k) {
+      Substep(in.pinion_angle_rad, from + accel * (k * h), accel, hold, mu, h);
+    }
   }
   FillOutput(mu, dt_s, status);
   return out_;

@@ -323,6 +323,34 @@ TEST(OdeVehicle, LowSpeedStepSteer_DoesNotRing) {
   }
 }
 
+TEST(OdeVehicle, SpeedControl_StopsOnTheCommandedDistanceWithoutRollingBack) {
+  // 10 km/h, then braked to 0 in 2 s on a straight (a speed ramp, as scenarios' profiles give).
+  // By hand: the ramp covers (10 / 3.6) * 2 / 2 = 2.7778 m; stopped, a car stays stopped.
+  OdeFullVehicleModel car{OdeVehicleParams{}};
+  const double u0 = 10.0 / 3.6;
+  car.Reset(0.0, u0);
+  Hold(car, 0.0, u0, 1.0);
+  const double x0 = car.output().x_m;
+  double worst_lag = 0.0;
+  for (int i = 1; i <= 2000; ++i) {
+    const double cmd = u0 * (1.0 - i / 2000.0);
+    const VehicleOutput& o = car.Step({0.0, cmd, 1.0}, kDt);
+    worst_lag = std::max(worst_lag, std::abs(o.speed_mps - cmd));
+  }
+  const double x_ramp = car.output().x_m - x0;
+  double min_speed = 1e9;
+  for (int i = 0; i < 3000; ++i) min_speed = std::min(min_speed, car.Step({0.0, 0.0, 1.0}, kDt).speed_mps);
+  std::printf("speed ramp to 0: distance %.4f m (hand 2.7778), worst |u - u_cmd| %.2e m/s, min "
+              "speed after %.2e m/s, final x - x0 %.4f m\n",
+              x_ramp, worst_lag, min_speed, car.output().x_m - x0);
+  EXPECT_NEAR(x_ramp, 2.7778, 0.02 * 2.7778);
+  // The generator calls the car stationary below 0.05 m/s (control/frames.h); the car must get
+  // there and not roll back through it.
+  EXPECT_GE(min_speed, -1e-6);
+  EXPECT_LT(std::abs(car.output().speed_mps), 1e-3);
+  EXPECT_LT(worst_lag, 0.05);
+}
+
 TEST(OdeVehicle, Determinism_TwoRunsAreBitwiseEqual) {
   OdeFullVehicleModel a{OdeVehicleParams{}};
   OdeFullVehicleModel b{OdeVehicleParams{}};

@@ -191,12 +191,14 @@ TEST(Scenario, OdeFullReadsItsOwnParamsFileSetAndTheRoadsMu) {
 
 TEST(Scenario, OdeFullErrorsNameFileLineAndField) {
   // A single-track field is unknown to the full vehicle, and the reverse.
-  ExpectError(Write("ode_bad_key.yaml", "vehicle:\n  model: ode_full\n  set: {kinematic_blend_low_mps: 1}\n"),
+  ExpectError(Write("ode_bad_key.yaml",
+                    "vehicle:\n  model: ode_full\n  set: {kinematic_blend_low_mps: 1}\n"),
               {"ode_bad_key.yaml:3", "kinematic_blend_low_mps"});
   ExpectError(Write("st_bad_key.yaml", "vehicle:\n  set: {cg_height_m: 0.5}\n"),
               {"st_bad_key.yaml:2", "cg_height_m"});
   // A broken rule names the field and its value.
-  ExpectError(Write("ode_bad_value.yaml", "vehicle:\n  model: ode_full\n  set: {front_track_m: -1}\n"),
+  ExpectError(Write("ode_bad_value.yaml",
+                    "vehicle:\n  model: ode_full\n  set: {front_track_m: -1}\n"),
               {"ode_bad_value.yaml", "front_track_m", "-1"});
 }
 

@@ -53,11 +53,11 @@ struct OdeVehicleParams {
   double rear_damper_Ns_per_m = 2110.0;
   double front_anti_roll_N_per_m = 20000.0;  // force per metre of left-right compression difference
   double rear_anti_roll_N_per_m = 10000.0;
-  double speed_gain_per_s = 4.0;             // speed controller: F = m (kp e + ki int e)
+  double speed_gain_per_s = 4.0;             // speed controller: F = m (a_cmd + kp e + ki int e)
   double speed_integral_gain_per_s2 = 2.0;
-  /// Low-speed damping of the transient slip (Pacejka 2012, 7.2.2: the undamped tyre spring at
-  /// vanishing speed): the slip gets -time x v_sy / sigma, weighted 1 at standstill, 0 at and
-  /// above `low_speed_damping_end_mps` (cosine blend).
+  /// Artificial low-speed damping of the transient slip, against the undamped tyre spring at
+  /// vanishing speed (Pacejka 2012, ch. 7): the slip gets -time x v_sy / sigma, weighted 1 at
+  /// standstill, 0 at and above `low_speed_damping_end_mps` (cosine blend).
   double low_speed_damping_time_s = 0.3;
   double low_speed_damping_end_mps = 5.0;
   double max_transient_slip_rad = 0.5;       // the deflection state is clamped (patch slides)
@@ -127,7 +127,8 @@ class OdeFullVehicleModel final : public VehicleModel {
 
  private:
   struct Ode;  // the ODE handles (kept out of this header)
-  void Substep(double pinion_angle_rad, double speed_cmd_mps, double mu, double h);
+  void Substep(double pinion_angle_rad, double speed_cmd_mps, double accel_cmd_mps2, bool hold,
+               double mu, double h);
   void FillOutput(double mu, double dt_s, std::uint32_t status);
 
   OdeVehicleParams p_;
@@ -138,6 +139,7 @@ class OdeFullVehicleModel final : public VehicleModel {
   std::array<Corner, 4> corners_{};
   std::array<double, 4> free_length_m_{};  // spring free lengths (body level at cg_height)
   double speed_integral_m_ = 0.0;          // integral of the speed error
+  double last_speed_cmd_mps_ = 0.0;        // the last Step's speed command (feedforward)
   double heading_rad_ = 0.0;               // unwrapped
   double last_yaw_rad_ = 0.0;              // wrapped, from the rotation matrix
   double mean_delta_rad_ = 0.0;
