@@ -9,3 +9,15 @@ target_compile_definitions(bench_sim PRIVATE STEERFEEL_SOURCE_DIR="${PROJECT_SOU
 add_executable(bench_record record_bench.cc)
 target_link_libraries(bench_record PRIVATE steerfeel_sim benchmark::benchmark steerfeel_options)
 target_compile_definitions(bench_record PRIVATE STEERFEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Not a Google Benchmark: a program that starts LCM's Java hub and the nodes itself (README
+# "Performance", "LCM round trip"). A bench, not a test: no add_test.
+add_executable(bench_lcm_roundtrip lcm_roundtrip_bench.cc)
+target_link_libraries(bench_lcm_roundtrip PRIVATE steerfeel_lcm steerfeel_config CLI11::CLI11
+                      nlohmann_json::nlohmann_json steerfeel_options)
+target_compile_definitions(bench_lcm_roundtrip PRIVATE
+  STEERFEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  STEERFEEL_TCP_NODELAY_SO="$<TARGET_FILE:steerfeel_tcp_nodelay>"
+  STEERFEEL_FEEL_NODE="$<TARGET_FILE:steerfeel-feel-node>"
+  STEERFEEL_PLANT_NODE="$<TARGET_FILE:steerfeel-plant-node>")
+add_dependencies(bench_lcm_roundtrip steerfeel_tcp_nodelay steerfeel-feel-node steerfeel-plant-node)
