@@ -344,7 +344,9 @@ void StartFeelNode(Child& node, const Paths& p, const std::string& url,
 
 std::string ChildFailure(Child& c, const std::string& what) {
   std::string s = what;
-  if (c.started() && c.Exited()) s += "; " + c.name() + " ended (" + DescribeStatus(c.status()) + ")";
+  if (c.started() && c.Exited()) {
+    s += "; " + c.name() + " ended (" + DescribeStatus(c.status()) + ")";
+  }
   if (c.started()) s += "; its log " + c.log_path() + ":\n" + Tail(c.log_path());
   return s;
 }
@@ -548,12 +550,16 @@ void RunLockstep(const Paths& p, Lockstep* out) {
               {}, p.work_dir + "/plant-node.log");
   if (!plant.WaitFor(600.0, [&] { return !node.Exited() && !hub.child().Exited(); })) {
     if (node.Exited()) throw Failure(ChildFailure(node, "the feel node ended during the run"));
-    if (hub.child().Exited()) throw Failure(ChildFailure(hub.child(), "the hub ended during the run"));
+    if (hub.child().Exited()) {
+      throw Failure(ChildFailure(hub.child(), "the hub ended during the run"));
+    }
     throw Failure(ChildFailure(plant, g_stop ? "interrupted" : "the plant node ran over 600 s"));
   }
   const int st = plant.status();
   std::ifstream runs(dir + "/runs.json");
-  if (!runs) throw Failure(ChildFailure(plant, "no " + dir + "/runs.json (" + DescribeStatus(st) + ")"));
+  if (!runs) {
+    throw Failure(ChildFailure(plant, "no " + dir + "/runs.json (" + DescribeStatus(st) + ")"));
+  }
   const nlohmann::json rj = nlohmann::json::parse(runs);
   out->name = rj.at("runs").at(0).get<std::string>();
   std::ifstream sf(dir + "/" + out->name + "/summary.json");
@@ -590,12 +596,16 @@ struct WorkDir {
   ~WorkDir() {
     if (path.empty()) return;
     if (keep) {
-      std::fprintf(stderr, "bench_lcm_roundtrip: logs and the lockstep run kept in %s\n", path.c_str());
+      std::fprintf(stderr, "bench_lcm_roundtrip: logs and the lockstep run kept in %s\n",
+                   path.c_str());
       return;
     }
     std::error_code ec;
     std::filesystem::remove_all(path, ec);
-    if (ec) std::fprintf(stderr, "bench_lcm_roundtrip: remove %s: %s\n", path.c_str(), ec.message().c_str());
+    if (ec) {
+      std::fprintf(stderr, "bench_lcm_roundtrip: remove %s: %s\n", path.c_str(),
+                   ec.message().c_str());
+    }
   }
 };
 
@@ -623,13 +633,15 @@ int main(int argc, char** argv) {
   cli.add_flag("--skip-tcpq", skip_tcpq, "skip (b) tcpq:// through the hub with the shim");
   cli.add_flag("--skip-no-shim", skip_no_shim, "skip (c) tcpq:// through the hub without it");
   cli.add_flag("--skip-lockstep", skip_lockstep, "skip (d) the lockstep plant-node run");
-  cli.add_option("--params", paths.params, "feel parameters of (a)-(c) (default config/feel/thesis.yaml)")
+  cli.add_option("--params", paths.params,
+                 "feel parameters of (a)-(c) (default config/feel/thesis.yaml)")
       ->check(CLI::ExistingFile);
   cli.add_option("--scenario", paths.scenario,
                  "scenario of (d) (default scenarios/thesis/ramp_steer_60kmh.yaml)")
       ->check(CLI::ExistingFile);
   cli.add_flag("--keep", work.keep, "keep the temporary folder (logs, the lockstep run)");
-  cli.footer("Environment: STEERFEEL_JAVA (default java), LCM_JAR (default /usr/share/java/lcm.jar).\n"
+  cli.footer("Environment: STEERFEEL_JAVA (default java), LCM_JAR (default\n"
+             "/usr/share/java/lcm.jar).\n"
              "Exit status: 0 every run succeeded, 1 one failed, 2 bad usage.");
   try {
     cli.parse(argc, argv);
@@ -687,7 +699,9 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
       ls.error = e.what();
     }
-    if (!ls.error.empty()) std::fprintf(stderr, "bench_lcm_roundtrip: lockstep FAILED: %s\n", ls.error.c_str());
+    if (!ls.error.empty()) {
+      std::fprintf(stderr, "bench_lcm_roundtrip: lockstep FAILED: %s\n", ls.error.c_str());
+    }
   }
 
   bool ok = true;
