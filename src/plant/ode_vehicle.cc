@@ -8,6 +8,9 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "steerfeel/plant/rig_param_check.h"
 
@@ -116,6 +119,31 @@ void OdeVehicleParams::Validate() const {
   standstill.Validate("OdeVehicleParams.standstill");
 }
 
+void RoadPatch::Validate(const std::string& where) const {
+  const std::string w = where + ".";
+  const auto finite = [&](double v, const char* field) {
+    plant::Require(std::isfinite(v), (w + field).c_str(), v, "must be finite");
+  };
+  finite(x_min_m, "x_min_m");
+  finite(x_max_m, "x_max_m");
+  finite(y_min_m, "y_min_m");
+  finite(y_max_m, "y_max_m");
+  plant::Require(x_min_m < x_max_m, (w + "x_max_m").c_str(), x_max_m, "must be > x_min_m");
+  plant::Require(y_min_m < y_max_m, (w + "y_max_m").c_str(), y_max_m, "must be > y_min_m");
+  plant::Require(NonNegative(friction_coefficient) && friction_coefficient <= 2.0,
+                 (w + "friction_coefficient").c_str(), friction_coefficient,
+                 "must be in [0, 2] (as road.friction_coefficient)");
+}
+
+double FrictionCoefficientAt(const std::vector<RoadPatch>& patches, double road_mu, double x_m,
+                             double y_m) {
+  // The later patch wins: search from the back.
+  for (auto it = patches.rbegin(); it != patches.rend(); ++it) {
+    if (it->Contains(x_m, y_m)) return it->friction_coefficient;
+  }
+  return road_mu;
+}
+
 struct OdeFullVehicleModel::Ode {
   dWorldID world = nullptr;
   dBodyID body = nullptr;
@@ -129,6 +157,13 @@ namespace {
 const OdeVehicleParams& Validated(const OdeVehicleParams& p) {
   p.Validate();
   return p;
+}
+
+std::vector<RoadPatch> ValidatedPatches(std::vector<RoadPatch> patches) {
+  for (std::size_t i = 0; i < patches.size(); ++i) {
+    patches[i].Validate("road_patches[" + std::to_string(i) + "]");
+  }
+  return patches;
 }
 
 // Corner attachment points in the body frame, at the CG's height (x forward, y left).
@@ -153,8 +188,10 @@ double Spring(const OdeVehicleParams& p, int i) {
 }
 }  // namespace
 
-OdeFullVehicleModel::OdeFullVehicleModel(const OdeVehicleParams& params)
+OdeFullVehicleModel::OdeFullVehicleModel(const OdeVehicleParams& params,
+                                         std::vector<RoadPatch> road_patches)
     : p_(Validated(params)),
+      patches_(ValidatedPatches(std::move(road_patches))),
       front_(p_.front_tire),
       rear_(p_.rear_tire),
       standstill_(p_.standstill) {
@@ -180,7 +217,7 @@ OdeFullVehicleModel::OdeFullVehicleModel(const OdeVehicleParams& params)
   }
   // One warm-up step so ODE reserves its step memory here, not in the first Step().
   Reset(0.0, 0.0);
-  Substep(0.0, 0.0, 0.0, true, p_.friction_coefficient, p_.substep_s);
+  Substep(0.0, 0.0, 0.0, true, 1.0, p_.substep_s);
   Reset(0.0, 0.0);
 }
 
@@ -215,6 +252,11 @@ void OdeFullVehicleModel::Reset(double road_wheel_angle_rad, double speed_mps) {
     corners_[i] = Corner{};
     corners_[i].normal_load_N = StaticCornerLoad(p_, i);
     corners_[i].compression_m = free_length_m_[i] - p_.cg_height_m;
+  }
+  const auto g = Geometry(p_);
+  for (int i = 0; i < 4; ++i) {
+    corners_[i].friction_coefficient =
+        FrictionCoefficientAt(patches_, p_.friction_coefficient, g[i].x, g[i].y);
   }
   standstill_.Reset(delta);
   out_ = VehicleOutput{};
@@ -272,7 +314,8 @@ double OdeFullVehicleModel::MechanicalEnergy_J() const {
 }
 
 void OdeFullVehicleModel::Substep(double pinion_angle_rad, double speed_cmd_mps,
-                                  double accel_cmd_mps2, bool hold, double mu, double h) {
+                                  double accel_cmd_mps2, bool hold, double friction_scale,
+                                  double h) {
   dBodyID body = ode_->body;
   const double m = p_.mass_kg;
   const dReal* R = dBodyGetRotation(body);
@@ -315,6 +358,14 @@ void OdeFullVehicleModel::Substep(double pinion_angle_rad, double speed_cmd_mps,
   spring_force[kFR] -= arb_f;
   spring_force[kRL] += arb_r;
   spring_force[kRR] -= arb_r;
+  // The road's mu at each contact patch (under the corner): the road's or a patch's.
+  double mu_max = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    corners_[i].friction_coefficient =
+        FrictionCoefficientAt(patches_, p_.friction_coefficient, att[i][0], att[i][1]) *
+        friction_scale;
+    mu_max = std::max(mu_max, corners_[i].friction_coefficient);
+  }
   double fz_sum = 0.0;
   for (int i = 0; i < 4; ++i) {
     corners_[i].normal_load_N = std::max(0.0, spring_force[i]);
@@ -337,10 +388,11 @@ void OdeFullVehicleModel::Substep(double pinion_angle_rad, double speed_cmd_mps,
     fx_total = -m * p_.speed_gain_per_s * u;
   } else {
     speed_integral_m_ += err * h;
-    // Anti-windup: the integral's force stays within what the road can give (mu g m).
+    // Anti-windup: the integral's force stays within what the road can give (mu g m; on a
+    // road with patches, the largest mu under the four tyres).
     const double i_max =
         p_.speed_integral_gain_per_s2 > 0.0
-            ? std::max(mu, 0.05) * p_.gravity_mps2 / p_.speed_integral_gain_per_s2
+            ? std::max(mu_max, 0.05) * p_.gravity_mps2 / p_.speed_integral_gain_per_s2
             : 0.0;
     speed_integral_m_ = std::clamp(speed_integral_m_, -i_max, i_max);
     fx_total = m * (accel_cmd_mps2 + p_.speed_gain_per_s * err +
@@ -377,6 +429,7 @@ void OdeFullVehicleModel::Substep(double pinion_angle_rad, double speed_cmd_mps,
       alpha -= w * p_.low_speed_damping_time_s * vy / sigma;
     }
     const double fz = c.normal_load_N;
+    const double mu = c.friction_coefficient;
     double fy = 0.0;
     double fx = 0.0;
     if (tyre_forces_enabled_ && fz > 0.0) {
@@ -406,7 +459,7 @@ const VehicleOutput& OdeFullVehicleModel::Step(const VehicleInput& in, double dt
     out_.status = kVehicleNonFiniteInput;
     return out_;
   }
-  const double mu = p_.friction_coefficient * std::max(0.0, in.friction_scale);
+  const double friction_scale = std::max(0.0, in.friction_scale);
   std::uint32_t status = kVehicleOk;
   if (dt_s > 0.0) {
     // A whole number of sub-steps of at most substep_s (1e-9 absorbs dt's rounding).
@@ -426,14 +479,14 @@ const VehicleOutput& OdeFullVehicleModel::Step(const VehicleInput& in, double dt
     last_speed_cmd_mps_ = in.speed_mps;
     const bool hold = in.speed_mps == 0.0 && accel == 0.0;
     for (int k = 0; k < n; ++k) {
-      Substep(in.pinion_angle_rad, from + accel * (k * h), accel, hold, mu, h);
+      Substep(in.pinion_angle_rad, from + accel * (k * h), accel, hold, friction_scale, h);
     }
   }
-  FillOutput(mu, dt_s, status);
+  FillOutput(dt_s, status);
   return out_;
 }
 
-void OdeFullVehicleModel::FillOutput(double mu, double dt_s, std::uint32_t status) {
+void OdeFullVehicleModel::FillOutput(double dt_s, std::uint32_t status) {
   const BodyState s = body_state();
   const auto& R = s.rotation;
   const double yaw = std::atan2(R[3], R[0]);
@@ -465,8 +518,9 @@ void OdeFullVehicleModel::FillOutput(double mu, double dt_s, std::uint32_t statu
     const double d = c.road_wheel_angle_rad;
     fy_heading += c.longitudinal_force_N * std::sin(d) + c.lateral_force_N * std::cos(d);
     if (i < 2) {
-      const double tp = tyre_forces_enabled_ ? front_.PneumaticTrail(c.transient_slip_rad, mu)
-                                             : 0.0;
+      const double tp = tyre_forces_enabled_
+                            ? front_.PneumaticTrail(c.transient_slip_rad, c.friction_coefficient)
+                            : 0.0;
       trail_sum += tp;
       aligning += c.lateral_force_N * (tp + p_.front_tire.mechanical_trail_m);  // eq. 3.2
     }
@@ -479,7 +533,11 @@ void OdeFullVehicleModel::FillOutput(double mu, double dt_s, std::uint32_t statu
   o.front_axle_load_N = corners_[kFL].normal_load_N + corners_[kFR].normal_load_N;
   o.front_pneumatic_trail_m = 0.5 * trail_sum;
   o.aligning_torque_Nm = aligning;
-  const StandstillOutput ss = standstill_.Step(mean_delta_rad_, u, o.front_axle_load_N, mu, dt_s);
+  // Standstill friction: the front axle's mu, the mean of its two contact patches'.
+  const double mu_front =
+      0.5 * (corners_[kFL].friction_coefficient + corners_[kFR].friction_coefficient);
+  const StandstillOutput ss =
+      standstill_.Step(mean_delta_rad_, u, o.front_axle_load_N, mu_front, dt_s);
   o.standstill_torque_Nm = ss.torque_Nm;
   o.kingpin_moment_Nm = -aligning + ss.torque_Nm;
   o.rack_load_Nm = o.kingpin_moment_Nm * p_.steering_gear_efficiency / p_.steering_gear_ratio;

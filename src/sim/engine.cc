@@ -86,7 +86,7 @@ std::unique_ptr<plant::VehicleModel> MakeVehicle(const Scenario& sc) {
     return std::make_unique<plant::SingleTrackVehicleModel>(sc.vehicle);
   }
   if (sc.vehicle_model == "ode_full") {
-    return std::make_unique<plant::OdeFullVehicleModel>(sc.ode_vehicle);
+    return std::make_unique<plant::OdeFullVehicleModel>(sc.ode_vehicle, sc.road_patches);
   }
   throw std::invalid_argument("vehicle.model = '" + sc.vehicle_model +
                               "': unknown model (known: single_track, ode_full)");

@@ -480,6 +480,49 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
       if (road.Has("curb_max_pinion_rad")) {
         road.Read("curb_max_pinion_rad", s.rig.rack.obstacle_max_rad);
       }
+      if (road.Has("patches")) {
+        const YAML::Node list = road.Child("patches");
+        road.MarkRead("patches");
+        if (!list.IsSequence()) {
+          road.Fail("patches", list,
+                    "must be a list of {x_min_m, x_max_m, y_min_m, y_max_m, "
+                    "friction_coefficient}");
+        }
+        if (s.vehicle_model != "ode_full") {
+          road.Fail("patches", list,
+                    "mu patches need the full vehicle (vehicle.model: ode_full); the " +
+                        s.vehicle_model + " model has one mu for the whole road");
+        }
+        int i = 0;
+        for (const auto& node : list) {
+          const std::string where = "road.patches[" + std::to_string(i++) + "]";
+          if (!node.IsMap()) road.Fail("patches", node, where + " must be a map");
+          MapReader pr(node, file, where);
+          plant::RoadPatch patch;
+          const std::pair<const char*, double*> fields[] = {
+              {"x_min_m", &patch.x_min_m},
+              {"x_max_m", &patch.x_max_m},
+              {"y_min_m", &patch.y_min_m},
+              {"y_max_m", &patch.y_max_m},
+              {"friction_coefficient", &patch.friction_coefficient}};
+          for (const auto& [key, value] : fields) {
+            if (!pr.Has(key)) pr.Fail(key, pr.Child(key), "is required");
+            pr.Read(key, *value);  // a finite number, or an error naming the place
+          }
+          pr.Finish();
+          if (!(patch.x_min_m < patch.x_max_m)) {
+            pr.Fail("x_max_m", pr.Child("x_max_m"), "must be > x_min_m (" + Text(patch.x_min_m) + ")");
+          }
+          if (!(patch.y_min_m < patch.y_max_m)) {
+            pr.Fail("y_max_m", pr.Child("y_max_m"), "must be > y_min_m (" + Text(patch.y_min_m) + ")");
+          }
+          if (!(patch.friction_coefficient >= 0.0 && patch.friction_coefficient <= 2.0)) {
+            pr.Fail("friction_coefficient", pr.Child("friction_coefficient"),
+                    "must be in [0, 2] (as road.friction_coefficient; 1 = dry asphalt)");
+          }
+          s.road_patches.push_back(patch);
+        }
+      }
       road.Finish();
       if (!(mu >= 0.0 && mu <= 2.0)) {
         road.Fail("friction_coefficient", road.Child("friction_coefficient"),
@@ -497,6 +540,9 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
       s.vehicle.Validate();
       s.ode_vehicle.Validate();
       s.rig.Validate();
+      for (std::size_t i = 0; i < s.road_patches.size(); ++i) {
+        s.road_patches[i].Validate("road.patches[" + std::to_string(i) + "]");
+      }
     } catch (const std::invalid_argument& e) {
       throw ConfigError(file + ": road: " + e.what());
     }
@@ -591,6 +637,19 @@ std::string ResolvedScenarioYaml(const Scenario& sc) {
   road["friction_coefficient"] = YAML::Load(Number(sc.vehicle.friction_coefficient));
   road["curb_min_pinion_rad"] = YAML::Load(Number(sc.rig.rack.obstacle_min_rad));
   road["curb_max_pinion_rad"] = YAML::Load(Number(sc.rig.rack.obstacle_max_rad));
+  if (!sc.road_patches.empty()) {
+    YAML::Node patches(YAML::NodeType::Sequence);
+    for (const auto& p : sc.road_patches) {
+      YAML::Node n(YAML::NodeType::Map);
+      n["x_min_m"] = YAML::Load(Number(p.x_min_m));
+      n["x_max_m"] = YAML::Load(Number(p.x_max_m));
+      n["y_min_m"] = YAML::Load(Number(p.y_min_m));
+      n["y_max_m"] = YAML::Load(Number(p.y_max_m));
+      n["friction_coefficient"] = YAML::Load(Number(p.friction_coefficient));
+      patches.push_back(n);
+    }
+    road["patches"] = patches;
+  }
   out["road"] = road;
 
   // Vehicle: the model, the speed as given, every parameter but the road's mu.

@@ -12,6 +12,7 @@
 #include <iterator>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <cstdlib>
 #include <new>
@@ -428,6 +429,193 @@ TEST(OdeVehicle, WholeNumberOfSubstepsForAnyDt) {
   }
   EXPECT_EQ(Bits(a.output().x_m), Bits(b.output().x_m));
   EXPECT_EQ(Bits(a.output().yaw_rate_rads), Bits(b.output().yaw_rate_rads));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Road mu patches (issue 9): regions of the ground with their own mu, per tyre.
+
+TEST(OdeVehicleRoadPatches, LookupTakesTheLaterOfOverlappingPatchesAndTheRoadOutside) {
+  const std::vector<RoadPatch> patches = {{0.0, 10.0, -1.0, 1.0, 0.2}, {5.0, 20.0, 0.0, 2.0, 0.7}};
+  EXPECT_EQ(FrictionCoefficientAt(patches, 0.9, 2.0, 0.0), 0.2);   // first only
+  EXPECT_EQ(FrictionCoefficientAt(patches, 0.9, 7.0, 0.5), 0.7);   // both: the later
+  EXPECT_EQ(FrictionCoefficientAt(patches, 0.9, 7.0, -0.5), 0.2);  // first only
+  EXPECT_EQ(FrictionCoefficientAt(patches, 0.9, 10.0, 1.0), 0.7);  // bounds are inside
+  EXPECT_EQ(FrictionCoefficientAt(patches, 0.9, -0.1, 0.0), 0.9);  // outside: the road
+  EXPECT_EQ(FrictionCoefficientAt({}, 0.9, 0.0, 0.0), 0.9);
+}
+
+TEST(OdeVehicleRoadPatches, RejectsBadPatchesNamingTheField) {
+  const auto message = [](RoadPatch patch) -> std::string {
+    try {
+      OdeFullVehicleModel car(OdeVehicleParams{}, {RoadPatch{0, 1, 0, 1, 0.5}, patch});
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(message({0, 1, 0, 1, 2.5}).find("road_patches[1].friction_coefficient"),
+            std::string::npos);
+  EXPECT_NE(message({0, 1, 0, 1, -0.1}).find("road_patches[1].friction_coefficient"),
+            std::string::npos);
+  EXPECT_NE(message({3, 1, 0, 1, 0.5}).find("road_patches[1].x_max_m"), std::string::npos);
+  EXPECT_NE(message({0, 1, 1, 1, 0.5}).find("road_patches[1].y_max_m"), std::string::npos);
+  EXPECT_NE(message({0, std::nan(""), 0, 1, 0.5}).find("road_patches[1].x_max_m"),
+            std::string::npos);
+  EXPECT_NE(message({0, 1, -INFINITY, 1, 0.5}).find("road_patches[1].y_min_m"),
+            std::string::npos);
+  EXPECT_EQ(message({0, 1, 0, 1, 0.0}), "");  // mu 0 is allowed, as for the road
+}
+
+TEST(OdeVehicleRoadPatches, APatchOverTheWholeRoadIsBitwiseTheRoadsMu) {
+  // why: the mu a tyre sees is the same number either way, so the run must be the same bits.
+  OdeVehicleParams road_mu;
+  road_mu.friction_coefficient = 0.45;
+  OdeVehicleParams dry;  // road mu 1, covered everywhere by a 0.45 patch
+  OdeFullVehicleModel a(road_mu);
+  OdeFullVehicleModel b(dry, {RoadPatch{-1e6, 1e6, -1e6, 1e6, 0.45}});
+  a.Reset(0.0, 18.0);
+  b.Reset(0.0, 18.0);
+  for (int i = 0; i < 6000; ++i) {
+    const double t = i * kDt;
+    // A weave past the grip limit with a speed change: the tyres use all of mu.
+    const VehicleInput in{3.0 * std::sin(1.5 * t), 18.0 - 1.5 * t, i < 3000 ? 1.0 : 0.8};
+    ASSERT_TRUE(SameBits(a.Step(in, kDt), b.Step(in, kDt))) << "step " << i;
+  }
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(b.corners()[i].friction_coefficient, 0.45 * 0.8);
+  }
+}
+
+// Straight-line speed change at constant command slope, pinion held at 0, with the left
+// wheels (y = +0.795 m) on a mu 0.2 strip and the right ones on dry road (mu 1). Returns the
+// yaw rate at `probe_s` and the heading at the end.
+struct SplitMuRun {
+  double yaw_rate_rads;
+  double heading_rad;
+  double max_abs_yaw_rate_rads;
+};
+SplitMuRun SplitMu(double from_mps, double accel_mps2, double seconds, bool left_low,
+                   double probe_s) {
+  std::vector<RoadPatch> patches;
+  if (left_low) {
+    patches.push_back({-100.0, 1e4, 0.0, 100.0, 0.2});
+  } else {
+    patches.push_back({-100.0, 1e4, -100.0, 0.0, 0.2});
+  }
+  OdeFullVehicleModel car(OdeVehicleParams{}, patches);
+  car.Reset(0.0, from_mps);
+  SplitMuRun r{0.0, 0.0, 0.0};
+  const int n = static_cast<int>(std::lround(seconds / kDt));
+  for (int i = 1; i <= n; ++i) {
+    const VehicleOutput& o = car.Step({0.0, from_mps + accel_mps2 * i * kDt, 1.0}, kDt);
+    if (i == static_cast<int>(std::lround(probe_s / kDt))) r.yaw_rate_rads = o.yaw_rate_rads;
+    r.max_abs_yaw_rate_rads = std::max(r.max_abs_yaw_rate_rads, std::abs(o.yaw_rate_rads));
+    r.heading_rad = o.heading_rad;
+  }
+  return r;
+}
+
+TEST(OdeVehicleRoadPatches, SplitMuBrakingYawsTowardsTheHighMuSide) {
+  // why (physics): braking at 4 m/s^2 asks ~m a / 4 = 1775 N of each tyre; the left tyres on
+  // mu 0.2 give at most 0.2 D F_z ~ 0.2 x 4300 = 860 N, the right ones all of it. The larger
+  // rearward force at y = -t/2 gives the yaw moment (t/2)(F_xR - F_xL) < 0: the car turns
+  // right, towards the high-mu side (the split-mu braking pull). Only the sign is checked: the
+  // speed controller's PI raises the right tyres' share as the speed error grows, so the
+  // moment's size depends on the controller, not on the road alone.
+  const SplitMuRun left = SplitMu(25.0, -4.0, 2.0, /*left_low=*/true, 0.5);
+  std::printf("split mu braking, left low: r(0.5 s) %.5f rad/s, heading(2 s) %.5f rad\n",
+              left.yaw_rate_rads, left.heading_rad);
+  EXPECT_LT(left.yaw_rate_rads, 0.0);
+  EXPECT_LT(left.heading_rad, 0.0);
+  // Mirrored road, mirrored pull.
+  const SplitMuRun right = SplitMu(25.0, -4.0, 2.0, /*left_low=*/false, 0.5);
+  EXPECT_GT(right.yaw_rate_rads, 0.0);
+  EXPECT_GT(right.heading_rad, 0.0);
+}
+
+TEST(OdeVehicleRoadPatches, SplitMuAcceleratingYawsTowardsTheLowMuSide) {
+  // why (physics): driving at 3 m/s^2 asks ~m a / 4 = 1330 N of each tyre; the left ones on mu
+  // 0.2 give at most ~860 N, so the right side pushes harder: (t/2)(F_xR - F_xL) > 0 turns the
+  // car left, towards the low-mu side (all-wheel drive sharing by load, no differential).
+  const SplitMuRun left = SplitMu(15.0, 3.0, 2.0, /*left_low=*/true, 0.5);
+  std::printf("split mu accelerating, left low: r(0.5 s) %.5f rad/s, heading(2 s) %.5f rad\n",
+              left.yaw_rate_rads, left.heading_rad);
+  EXPECT_GT(left.yaw_rate_rads, 0.0);
+  EXPECT_GT(left.heading_rad, 0.0);
+  const SplitMuRun right = SplitMu(15.0, 3.0, 2.0, /*left_low=*/false, 0.5);
+  EXPECT_LT(right.yaw_rate_rads, 0.0);
+  EXPECT_LT(right.heading_rad, 0.0);
+  // Control: the same run with the whole road dry keeps straight (symmetry).
+  OdeFullVehicleModel dry{OdeVehicleParams{}};
+  dry.Reset(0.0, 15.0);
+  double max_r = 0.0;
+  for (int i = 1; i <= 2000; ++i) {
+    max_r = std::max(max_r, std::abs(dry.Step({0.0, 15.0 + 3.0 * i * kDt, 1.0}, kDt).yaw_rate_rads));
+  }
+  EXPECT_LT(max_r, 1e-9);
+}
+
+TEST(OdeVehicleRoadPatches, SteadyCornerOntoLowMuPatchLateralAccelerationDropsToItsLimit) {
+  // why (physics): every tyre's horizontal force is within its friction circle mu D F_z, so on
+  // mu 0.3 |a_y| <= 0.3 D_max sum(F_z) / m at every instant (D_max = 1.0, the rear tyres'; the
+  // front's is 0.967), and <= 0.3 g D_max = 2.943 m/s^2 while sum(F_z) = m g: the margin over
+  // the static-load bound 0.3 g (D_f b + D_r a) / L = 2.887 m/s^2 is the 2 % by which the
+  // larger D exceeds the load-weighted one, and it also covers the heave transient at the
+  // patch's edge (sum F_z / m g - 1 stays below it: checked).
+  const OdeVehicleParams p;
+  constexpr double kU = 20.0;
+  constexpr double kPatchX = 50.0;
+  // All four contact points are within hypot(b, t/2) = 1.85 m of the CG; 0.5 m more for the
+  // car's sideslip and the sub-step's travel.
+  const double reach_m = std::hypot(p.cg_to_rear_axle_m, 0.5 * p.rear_track_m) + 0.5;
+  OdeFullVehicleModel car(p, {RoadPatch{kPatchX, 1e4, -1e4, 1e4, 0.3}});
+  const double pinion = PinionFor(5.5, kU);  // ~0.56 g on the dry road
+  car.Reset(pinion / p.steering_gear_ratio, kU);
+  double ay_dry = 0.0;        // |a_y| of the last step with every tyre on the dry road
+  double max_ay_patch = 0.0;  // on the patch
+  double max_excess = -1.0;   // max of |a_y| - 0.3 D_max sum(F_z) / m
+  int on_patch = 0;
+  for (int i = 0; i < 12000; ++i) {
+    const VehicleOutput& o = car.Step({pinion, kU, 1.0}, kDt);
+    const double x = car.body_state().position_m[0];
+    if (x < kPatchX - reach_m) ay_dry = std::abs(o.lat_accel_mps2);
+    if (x > kPatchX + reach_m) {
+      ++on_patch;
+      double fz = 0.0;
+      for (const auto& c : car.corners()) {
+        ASSERT_EQ(c.friction_coefficient, 0.3);
+        fz += c.normal_load_N;
+      }
+      max_ay_patch = std::max(max_ay_patch, std::abs(o.lat_accel_mps2));
+      max_excess = std::max(max_excess, std::abs(o.lat_accel_mps2) - 0.3 * 1.0 * fz / p.mass_kg);
+    } else if (on_patch > 0) {
+      break;  // the widening circle brought the car back off the patch
+    }
+  }
+  std::printf("low-mu patch: a_y dry %.4f, on the patch max %.4f m/s^2 (%d steps), max excess "
+              "over 0.3 D sum(F_z)/m %.3g\n",
+              ay_dry, max_ay_patch, on_patch, max_excess);
+  EXPECT_GT(ay_dry, 0.4 * p.gravity_mps2);  // the corner was well above what mu 0.3 can hold
+  EXPECT_GT(on_patch, 2000);                // at least 2 s fully on the patch
+  EXPECT_LE(max_excess, 1e-9);
+  EXPECT_LE(max_ay_patch, 0.3 * 1.0 * p.gravity_mps2);
+}
+
+TEST(OdeVehicleRoadPatches, StepNeverAllocatesOnAPatchedRoad) {
+  // why: VehicleModel's contract: the per-tyre lookup reads the patch list, never grows it.
+  std::vector<RoadPatch> patches;
+  for (int k = 0; k < 8; ++k) patches.push_back({5.0 * k, 5.0 * k + 4.0, -3.0, 0.5, 0.1 * k});
+  OdeFullVehicleModel car(OdeVehicleParams{}, patches);
+  car.Reset(0.0, 10.0);
+  dSetAllocHandler(&CountingOdeAlloc);
+  dSetReallocHandler(&CountingOdeRealloc);
+  g_allocations = 0;
+  g_counting = true;
+  for (int i = 0; i < 3000; ++i) car.Step({std::sin(2.0 * i * kDt), 10.0, 1.0}, kDt);
+  g_counting = false;
+  dSetAllocHandler(nullptr);
+  dSetReallocHandler(nullptr);
+  EXPECT_EQ(g_allocations, 0);
 }
 
 }  // namespace

@@ -202,6 +202,65 @@ TEST(Scenario, OdeFullErrorsNameFileLineAndField) {
               {"ode_bad_value.yaml", "front_track_m", "-1"});
 }
 
+// Issue 9: the road's mu patches (ode_full only).
+TEST(Scenario, RoadPatchesAreReadForTheFullVehicleAndResolvedBack) {
+  const std::string f = Write(
+      "patches.yaml",
+      "vehicle: {model: ode_full}\n"
+      "road:\n"
+      "  friction_coefficient: 0.9\n"
+      "  patches:\n"
+      "    - {x_min_m: 10, x_max_m: 60, y_min_m: 0, y_max_m: 5, friction_coefficient: 0.2}\n"
+      "    - {x_min_m: -5, x_max_m: 1e3, y_min_m: -20, y_max_m: -1.5, friction_coefficient: 1.1}\n");
+  const Scenario s = LoadScenario(f);
+  ASSERT_EQ(s.road_patches.size(), 2u);
+  EXPECT_EQ(s.road_patches[0].x_min_m, 10.0);
+  EXPECT_EQ(s.road_patches[0].y_max_m, 5.0);
+  EXPECT_EQ(s.road_patches[0].friction_coefficient, 0.2);
+  EXPECT_EQ(s.road_patches[1].x_max_m, 1e3);
+  EXPECT_EQ(s.road_patches[1].y_min_m, -20.0);
+  EXPECT_EQ(s.ode_vehicle.friction_coefficient, 0.9);  // outside the patches
+  const Scenario again = LoadScenario(Write("patches_again.yaml", ResolvedScenarioYaml(s)));
+  ASSERT_EQ(again.road_patches.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(again.road_patches[i].x_min_m, s.road_patches[i].x_min_m);
+    EXPECT_EQ(again.road_patches[i].x_max_m, s.road_patches[i].x_max_m);
+    EXPECT_EQ(again.road_patches[i].y_min_m, s.road_patches[i].y_min_m);
+    EXPECT_EQ(again.road_patches[i].y_max_m, s.road_patches[i].y_max_m);
+    EXPECT_EQ(again.road_patches[i].friction_coefficient, s.road_patches[i].friction_coefficient);
+  }
+}
+
+TEST(Scenario, RoadPatchErrorsNameFileLineFieldAndValue) {
+  const std::string head = "vehicle: {model: ode_full}\nroad:\n  patches:\n";
+  ExpectError(Write("patch_order.yaml",
+                    head + "    - {x_min_m: 5, x_max_m: 2, y_min_m: 0, y_max_m: 1, "
+                           "friction_coefficient: 0.5}\n"),
+              {"patch_order.yaml:4", "road.patches[0].x_max_m", "= 2", "x_min_m"});
+  ExpectError(Write("patch_mu.yaml",
+                    head + "    - {x_min_m: 0, x_max_m: 2, y_min_m: 0, y_max_m: 1, "
+                           "friction_coefficient: 0.5}\n"
+                           "    - {x_min_m: 0, x_max_m: 2, y_min_m: 0, y_max_m: 1, "
+                           "friction_coefficient: 2.5}\n"),
+              {"patch_mu.yaml:5", "road.patches[1].friction_coefficient", "= 2.5", "[0, 2]"});
+  ExpectError(Write("patch_inf.yaml",
+                    head + "    - {x_min_m: -.inf, x_max_m: 2, y_min_m: 0, y_max_m: 1, "
+                           "friction_coefficient: 0.5}\n"),
+              {"patch_inf.yaml:4", "road.patches[0].x_min_m"});
+  ExpectError(Write("patch_missing.yaml",
+                    head + "    - {x_min_m: 0, x_max_m: 2, y_min_m: 0, friction_coefficient: 0.5}\n"),
+              {"patch_missing.yaml:4", "road.patches[0].y_max_m", "required"});
+  ExpectError(Write("patch_key.yaml",
+                    head + "    - {x_min_m: 0, x_max_m: 2, y_min_m: 0, y_max_m: 1, mu: 0.5, "
+                           "friction_coefficient: 0.5}\n"),
+              {"patch_key.yaml:4", "mu"});
+  // The single-track model has one mu for the whole road: patches are refused, not ignored.
+  ExpectError(Write("patch_single_track.yaml",
+                    "road:\n  patches:\n    - {x_min_m: 0, x_max_m: 2, y_min_m: 0, y_max_m: 1, "
+                    "friction_coefficient: 0.5}\n"),
+              {"patch_single_track.yaml:3", "road.patches", "ode_full", "single_track"});
+}
+
 // Issue 10: a name becomes a folder under OUT, so it may not leave OUT or name OUT itself.
 TEST(Scenario, NamesThatWouldLeaveTheOutputFolderAreRefusedNamingFileLineAndName) {
   for (const std::string& bad : std::vector<std::string>{"../x", "a/b", "/abs", ".", "..", "a b", "x\\y", "$(touch P)",

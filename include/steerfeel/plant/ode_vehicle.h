@@ -19,7 +19,9 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "steerfeel/plant/standstill.h"
 #include "steerfeel/plant/tire.h"
@@ -78,13 +80,41 @@ struct OdeVehicleParams {
   void Validate() const;
 };
 
+/// A region of the road with its own friction coefficient: an axis-aligned rectangle of the
+/// world frame's ground plane (the vehicle starts at the origin heading +x; y left), bounds
+/// included. Where patches overlap the later one in the list applies; outside every patch the
+/// road's mu (OdeVehicleParams::friction_coefficient). Both are scaled by
+/// VehicleInput::friction_scale.
+struct RoadPatch {
+  double x_min_m = 0.0;
+  double x_max_m = 0.0;
+  double y_min_m = 0.0;
+  double y_max_m = 0.0;
+  double friction_coefficient = 1.0;  // [0, 2], as the road's
+
+  bool Contains(double x_m, double y_m) const {
+    return x_m >= x_min_m && x_m <= x_max_m && y_m >= y_min_m && y_m <= y_max_m;
+  }
+  /// @throws std::invalid_argument naming `where` + the field ("road.patches[0].x_max_m"), its
+  /// value and the rule broken (finite bounds, min < max, mu in [0, 2]).
+  void Validate(const std::string& where) const;
+};
+
+/// The road's mu at a ground point (x_m, y_m): the last patch of `patches` that contains it, or
+/// `road_mu`. No allocation.
+double FrictionCoefficientAt(const std::vector<RoadPatch>& patches, double road_mu, double x_m,
+                             double y_m);
+
 /// The full vehicle on ODE. One instance owns one ODE world; ODE itself is initialised with
 /// the first instance and closed with the last (reference-counted, thread-safe).
 class OdeFullVehicleModel final : public VehicleModel {
  public:
   /// @throws std::invalid_argument if `params` fails Validate(); std::runtime_error if the ODE
   /// library is not built in double precision or fails to initialise.
-  explicit OdeFullVehicleModel(const OdeVehicleParams& params);
+  /// `road_patches`: regions of the road with their own mu (RoadPatch), looked up per tyre at
+  /// its contact point every sub-step; each is validated ("road_patches[i].field").
+  explicit OdeFullVehicleModel(const OdeVehicleParams& params,
+                               std::vector<RoadPatch> road_patches = {});
   ~OdeFullVehicleModel() override;
   OdeFullVehicleModel(const OdeFullVehicleModel&) = delete;
   OdeFullVehicleModel& operator=(const OdeFullVehicleModel&) = delete;
@@ -95,6 +125,7 @@ class OdeFullVehicleModel final : public VehicleModel {
   double steering_gear_ratio() const override { return p_.steering_gear_ratio; }
   std::string_view model_name() const override { return "ode_full"; }
   const OdeVehicleParams& params() const { return p_; }
+  const std::vector<RoadPatch>& road_patches() const { return patches_; }
 
   /// Per-corner state, in the order front-left, front-right, rear-left, rear-right.
   struct Corner {
@@ -104,6 +135,7 @@ class OdeFullVehicleModel final : public VehicleModel {
     double transient_slip_rad = 0.0;   // lagged slip angle, + gives a leftward force
     double lateral_force_N = 0.0;      // wheel frame, + left
     double longitudinal_force_N = 0.0; // wheel frame, + forward
+    double friction_coefficient = 0.0; // at the contact point (road or patch, x friction_scale)
   };
   const std::array<Corner, 4>& corners() const { return corners_; }
 
@@ -128,10 +160,11 @@ class OdeFullVehicleModel final : public VehicleModel {
  private:
   struct Ode;  // the ODE handles (kept out of this header)
   void Substep(double pinion_angle_rad, double speed_cmd_mps, double accel_cmd_mps2, bool hold,
-               double mu, double h);
-  void FillOutput(double mu, double dt_s, std::uint32_t status);
+               double friction_scale, double h);
+  void FillOutput(double dt_s, std::uint32_t status);
 
   OdeVehicleParams p_;
+  std::vector<RoadPatch> patches_;
   Ode* ode_ = nullptr;
   MagicFormulaTire front_;
   MagicFormulaTire rear_;

@@ -84,6 +84,8 @@ struct Scenario {
   plant::VehicleParams vehicle;
   /// The full vehicle's parameters (vehicle_model "ode_full"); friction_coefficient = the road's.
   plant::OdeVehicleParams ode_vehicle;
+  /// `road: {patches: [...]}`: regions with their own mu (ode_full only; later ones win).
+  std::vector<plant::RoadPatch> road_patches;
   Profile speed_mps{0.0};
   Profile zero_torque_shift_rad{0.0};
   double initial_wheel_angle_rad = 0.0;
