@@ -109,10 +109,9 @@ std::optional<FeelNodeCore::Answer> FeelNodeCore::OnRigState(const void* data, s
   // The vehicle state of the same tick comes first; without one the car's speed is unknown.
   const bool vehicle_fresh =
       have_vehicle_ && (lockstep_ || now_s - vehicle_rx_s_ <= opt_.watchdog_timeout_s);
-  vehicle_state_t veh = vehicle_;
-  if (!have_vehicle_) veh = vehicle_state_t{};
   if (!vehicle_fresh) ++n_.stale;
-  const control::ActuatorCommand c = controller_.Step(ToSensorFrame(m, veh), opt_.period_s);
+  // Before any vehicle state, vehicle_ is all zeros (speed 0): the answer is faded out anyway.
+  const control::ActuatorCommand c = controller_.Step(ToSensorFrame(m, vehicle_), opt_.period_s);
   ++n_.answered;
 
   if (lockstep_) {
@@ -163,7 +162,6 @@ std::optional<feedback_cmd_t> FeelNodeCore::Tick(double now_s) {
   m.answers_sequence = 0;
   m.answers_time_s = 0.0;
   ++n_.watchdog_commands;
-  // The torque the next answer fades in from is this one.
   return m;
 }
 

@@ -450,15 +450,7 @@ void OdeFullVehicleModel::Substep(double pinion_angle_rad, double speed_cmd_mps,
 }
 
 const VehicleOutput& OdeFullVehicleModel::Step(const VehicleInput& in, double dt_s) {
-  if (!std::isfinite(in.pinion_angle_rad) || !std::isfinite(in.speed_mps) ||
-      !std::isfinite(in.friction_scale) || !std::isfinite(dt_s) || dt_s < 0.0) {
-    out_.aligning_torque_Nm = 0.0;
-    out_.standstill_torque_Nm = 0.0;
-    out_.kingpin_moment_Nm = 0.0;
-    out_.rack_load_Nm = 0.0;
-    out_.status = kVehicleNonFiniteInput;
-    return out_;
-  }
+  if (RejectNonFiniteInput(in, dt_s, out_)) return out_;
   const double friction_scale = std::max(0.0, in.friction_scale);
   std::uint32_t status = kVehicleOk;
   if (dt_s > 0.0) {

@@ -122,16 +122,21 @@ double SingleTrackVehicle::UndersteerGradient() const {
          (p_.cg_to_rear_axle_m / cf - p_.cg_to_front_axle_m / cr);
 }
 
-const VehicleOutput& SingleTrackVehicle::Step(const VehicleInput& in, double dt_s) {
-  if (!std::isfinite(in.pinion_angle_rad) || !std::isfinite(in.speed_mps) ||
-      !std::isfinite(in.friction_scale) || !std::isfinite(dt_s) || dt_s < 0.0) {
-    out_.aligning_torque_Nm = 0.0;
-    out_.standstill_torque_Nm = 0.0;
-    out_.kingpin_moment_Nm = 0.0;
-    out_.rack_load_Nm = 0.0;
-    out_.status = kVehicleNonFiniteInput;
-    return out_;
+bool RejectNonFiniteInput(const VehicleInput& in, double dt_s, VehicleOutput& out) {
+  if (std::isfinite(in.pinion_angle_rad) && std::isfinite(in.speed_mps) &&
+      std::isfinite(in.friction_scale) && std::isfinite(dt_s) && dt_s >= 0.0) {
+    return false;
   }
+  out.aligning_torque_Nm = 0.0;
+  out.standstill_torque_Nm = 0.0;
+  out.kingpin_moment_Nm = 0.0;
+  out.rack_load_Nm = 0.0;
+  out.status = kVehicleNonFiniteInput;
+  return true;
+}
+
+const VehicleOutput& SingleTrackVehicle::Step(const VehicleInput& in, double dt_s) {
+  if (RejectNonFiniteInput(in, dt_s, out_)) return out_;
   std::uint32_t status = kVehicleOk;
   const double m = p_.mass_kg;
   const double iz = p_.yaw_inertia_kgm2;

@@ -74,6 +74,15 @@ NamedState FirstNonFinite(const plant::RigOutput& r, const plant::VehicleOutput&
   return {nullptr, 0.0};
 }
 
+// The health bits of the controller's own view, carried in a command's status.
+std::uint32_t CommandHealthBits(std::uint32_t status) {
+  std::uint32_t h = 0;
+  if (status & control::kCommandFeelFault) h |= kHealthFeelFault;
+  if (status & control::kCommandFeelLimited) h |= kHealthFeelLimited;
+  if (status & control::kCommandStaleFrame) h |= kHealthLinkStale;
+  return h;
+}
+
 }  // namespace
 
 std::string FirstNonFiniteState(const plant::RigOutput& r, const plant::VehicleOutput& v) {
@@ -274,17 +283,17 @@ void Simulation::ControllerTick(double t) {
   // Plant side: sample and send.
   link_->SendFrame(plant_.Sense(t, ++frames_sent_));
 
-  // Controller side: answer what arrives (a remote controller answers on its own).
-  if (link_->remote_controller()) {
-  } else if (const auto frame = link_->ReceiveFrame()) {
-    frame_seen_ = true;
-    const control::ActuatorCommand cmd = controller_.Step(*frame, sc_.controller_period());
-    if (cmd.status & control::kCommandFeelFault) h |= kHealthFeelFault;
-    if (cmd.status & control::kCommandFeelLimited) h |= kHealthFeelLimited;
-    if (cmd.status & control::kCommandStaleFrame) h |= kHealthLinkStale;
-    link_->SendCommand(cmd);
-  } else if (frame_seen_) {
-    h |= kHealthLinkMissing;
+  // Controller side: answer what arrives (a remote controller answers on its own; its view
+  // comes with its command below).
+  if (!link_->remote_controller()) {
+    if (const auto frame = link_->ReceiveFrame()) {
+      frame_seen_ = true;
+      const control::ActuatorCommand cmd = controller_.Step(*frame, sc_.controller_period());
+      h |= CommandHealthBits(cmd.status);
+      link_->SendCommand(cmd);
+    } else if (frame_seen_) {
+      h |= kHealthLinkMissing;
+    }
   }
 
   // Plant side: take the command that arrives now; hold the last one otherwise.
@@ -297,12 +306,7 @@ void Simulation::ControllerTick(double t) {
     const std::uint64_t expected = frames_sent_ - 2 * static_cast<std::uint64_t>(delay_periods_) -
                                    static_cast<std::uint64_t>(link_->allowed_lag_periods());
     if (cmd->answers_sequence < expected) h |= kHealthLinkLate;
-    if (link_->remote_controller()) {
-      // The remote controller's own view, as the local path takes it from its command.
-      if (cmd->status & control::kCommandFeelFault) h |= kHealthFeelFault;
-      if (cmd->status & control::kCommandFeelLimited) h |= kHealthFeelLimited;
-      if (cmd->status & control::kCommandStaleFrame) h |= kHealthLinkStale;
-    }
+    if (link_->remote_controller()) h |= CommandHealthBits(cmd->status);
     // Never pass a non-finite value to an actuator: such a command is not applied (the plant
     // holds the last good one) and is a fault.
     if (std::isfinite(cmd->torque_ref_Nm) && std::isfinite(cmd->pinion_reference_rad)) {

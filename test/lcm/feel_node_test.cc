@@ -117,7 +117,6 @@ TEST(FeelNodeCore, WatchdogRampsTorqueToZeroWithinTheDocumentedTime) {
   EXPECT_LE(zero_at, o.watchdog_timeout_s + o.ramp_down_s + kPeriod + 1e-9);
   // ... and not much earlier: the ramp is a ramp (gain falls kPeriod / ramp_down per tick).
   EXPECT_GE(zero_at, o.watchdog_timeout_s + o.ramp_down_s - 2 * kPeriod);
-  std::string unused;
   const status_t s = b.core.Status(last_state_s + 0.4);
   EXPECT_EQ(int{s.state}, int{status_t::STATE_FAULT});
   EXPECT_NE(s.reason.find("rig state missing"), std::string::npos) << s.reason;

@@ -86,7 +86,7 @@ class FeelNodeCore {
   std::optional<feedback_cmd_t> Tick(double now_s);
   /// The node's status now (window statistics since the last call are reset).
   status_t Status(double now_s);
-  /// The state the last Status() reported (STATE_OK/DEGRADED/FAULT) and the state now.
+  /// The node's state now (STATE_OK/DEGRADED/FAULT), without resetting the status window.
   std::int8_t StateNow(double now_s) const;
 
   const FeelNodeCounters& counters() const { return n_; }

@@ -65,14 +65,7 @@ struct OdeVehicleParams {
   double max_transient_slip_rad = 0.5;       // the deflection state is clamped (patch slides)
   double substep_s = 1e-3;                   // largest internal step
   TireParams front_tire;
-  TireParams rear_tire{.stiffness_factor_B = 16.92,
-                       .shape_factor_C = 1.3,
-                       .peak_factor_D = 1.0,
-                       .curvature_factor_E = -0.59,
-                       .pneumatic_trail_m = 0.035,
-                       .mechanical_trail_m = 0.0,
-                       .trail_zero_slip_ratio = 1.0,
-                       .relaxation_length_m = 0.5};
+  TireParams rear_tire = TireParams::DefaultRear();
   StandstillParams standstill;
 
   /// @throws std::invalid_argument naming the field ("OdeVehicleParams.mass_kg"), its value

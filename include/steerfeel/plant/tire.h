@@ -32,6 +32,18 @@ struct TireParams {
 
   /// @throws std::invalid_argument naming `prefix`.field, its value and the rule broken.
   void Validate(const std::string& prefix = "TireParams") const;
+
+  /// The rear axle's default (thesis car, both vehicle models): no caster trail.
+  static TireParams DefaultRear() {
+    return {.stiffness_factor_B = 16.92,
+            .shape_factor_C = 1.3,
+            .peak_factor_D = 1.0,
+            .curvature_factor_E = -0.59,
+            .pneumatic_trail_m = 0.035,
+            .mechanical_trail_m = 0.0,
+            .trail_zero_slip_ratio = 1.0,
+            .relaxation_length_m = 0.5};
+  }
 };
 
 /// Pure, stateless Magic Formula axle. All member functions are total: a non-finite argument

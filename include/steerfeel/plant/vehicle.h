@@ -37,14 +37,7 @@ struct VehicleParams {
   double relaxation_min_speed_mps = 0.5;   // slip-lag time constant is sigma / max(|v|, this)
   double max_road_wheel_angle_rad = 1.2;   // tan() guard; the road-wheel angle is clamped to it
   TireParams front_tire;
-  TireParams rear_tire{.stiffness_factor_B = 16.92,
-                       .shape_factor_C = 1.3,
-                       .peak_factor_D = 1.0,
-                       .curvature_factor_E = -0.59,
-                       .pneumatic_trail_m = 0.035,
-                       .mechanical_trail_m = 0.0,
-                       .trail_zero_slip_ratio = 1.0,
-                       .relaxation_length_m = 0.5};
+  TireParams rear_tire = TireParams::DefaultRear();
   StandstillParams standstill;
 
   /// Static axle loads [N]: m g b / L and m g a / L.
@@ -92,6 +85,11 @@ struct VehicleOutput {
   double kinematic_weight = 1.0;      // 1 = pure kinematic bicycle, 0 = pure dynamic model
   std::uint32_t status = kVehicleOk;
 };
+
+/// The input check every vehicle model makes first: true if `in` or `dt_s` cannot be used (a
+/// non-finite value or dt < 0); then `out` gets kVehicleNonFiniteInput and no steering load
+/// (the rest of the state is left as it was).
+bool RejectNonFiniteInput(const VehicleInput& in, double dt_s, VehicleOutput& out);
 
 class SingleTrackVehicle {
  public:
