@@ -41,6 +41,11 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)  # the full vehicle (src/pla
 # LCM 1.3.1 (Debian) has no CMake package; its lcm.pc needs glib (libglib2.0-dev).
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 
+# The tools venv (tools/setup.sh, tools/requirements.txt): the Python tests, and cantools, which
+# generates the CAN codec from the DBC at build time (src/can).
+set(STEERFEEL_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
+    "Python interpreter with tools/requirements.txt installed (tests, cantools codegen)")
+
 add_subdirectory(lcmtypes)
 add_subdirectory(src)
 add_subdirectory(apps)

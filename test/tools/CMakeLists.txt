@@ -1,7 +1,5 @@
 # Python tool tests (ctest): the unittests of tools/tests, run with the tools venv
 # (created by tools/setup.sh from tools/requirements.txt).
-set(STEERFEEL_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
-    "Python interpreter with tools/requirements.txt installed, for the tools_python test")
 if(NOT EXISTS "${STEERFEEL_PYTHON}")
   message(STATUS "tools_python: ${STEERFEEL_PYTHON} not found yet (run tools/setup.sh)")
 endif()
