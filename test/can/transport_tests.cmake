@@ -1,0 +1,19 @@
+# candump log format (host) and the SocketCAN transport (vcan: through tools/vcan-vm).
+add_executable(can_candump_log_test ${CMAKE_CURRENT_SOURCE_DIR}/candump_log_test.cc)
+target_link_libraries(can_candump_log_test PRIVATE steerfeel_can GTest::gtest_main steerfeel_options)
+gtest_discover_tests(can_candump_log_test TEST_PREFIX "can." DISCOVERY_TIMEOUT 60)
+
+add_executable(can_socketcan_test ${CMAKE_CURRENT_SOURCE_DIR}/socketcan_test.cc)
+target_link_libraries(can_socketcan_test PRIVATE steerfeel_can GTest::gtest_main steerfeel_options)
+# A peer for can-utils: sends the frames given as candump frame strings, or prints the frames it
+# receives as candump lines (test/can/transport_peer_test.py compares both ways with can-utils).
+add_executable(can_transport_peer ${CMAKE_CURRENT_SOURCE_DIR}/transport_peer.cc)
+target_link_libraries(can_transport_peer PRIVATE steerfeel_can steerfeel_options)
+
+if(COMMAND steerfeel_add_vcan_test)
+  steerfeel_add_vcan_test(NAME vcan.socketcan COMMAND $<TARGET_FILE:can_socketcan_test>
+                          TIMEOUT 600)
+  steerfeel_add_vcan_test(NAME vcan.transport_can_utils
+    COMMAND "${STEERFEEL_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/transport_peer_test.py"
+            $<TARGET_FILE:can_transport_peer> TIMEOUT 600)
+endif()
