@@ -29,6 +29,10 @@ enum HealthBit : std::uint32_t {
   kHealthPlantImplausible = 1u << 17,  // rig or vehicle: a state no real car or rig reaches
                                        // (engine.cc PlantSide::Step, docs/ranges.md)
   kHealthCommandInvalid = 1u << 18,  // link: a command with a non-finite value (not applied)
+  // Set by the CAN gateway in STEERFEEL_RIG_STATE (HIL; docs/can-safety.md).
+  kHealthActuatorLink = 1u << 19,    // can: an actuator's status frames missing or E2E-faulted
+  kHealthActuatorFault = 1u << 20,   // can: an actuator reports a fault of its own
+  kHealthTorqueTrip = 1u << 21,      // can: command timeout or shutdown: FFb torque ramped to 0
 };
 
 constexpr std::uint32_t kHealthStatusMask = 0x000000FFu;
@@ -40,7 +44,7 @@ struct HealthBitName {
 };
 
 /// Every defined bit with its name (summary.json keys, docs/architecture.md).
-inline constexpr std::array<HealthBitName, 15> kHealthBits = {{
+inline constexpr std::array<HealthBitName, 18> kHealthBits = {{
     {kHealthFeelLimited, "feel_limited"},
     {kHealthFfbSaturated, "ffb_saturated"},
     {kHealthRackBlocked, "rack_blocked"},
@@ -56,6 +60,9 @@ inline constexpr std::array<HealthBitName, 15> kHealthBits = {{
     {kHealthPacerOverrun, "pacer_overrun"},
     {kHealthPlantImplausible, "plant_implausible"},
     {kHealthCommandInvalid, "command_invalid"},
+    {kHealthActuatorLink, "actuator_link"},
+    {kHealthActuatorFault, "actuator_fault"},
+    {kHealthTorqueTrip, "torque_trip"},
 }};
 
 constexpr bool IsFault(HealthBit b) { return (b & kHealthFaultMask) != 0; }
