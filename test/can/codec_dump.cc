@@ -1,0 +1,134 @@
+// can_codec_dump: the C++ codec driven line by line from stdin, for the independent check
+// against python cantools (test/can/codec_independent_test.py). Lines:
+//   spec                              -> "spec NAME ID DLC CYCLE_MS DATA_ID" per message
+//   enc MSG COUNTER V1 V2 ...         -> "ok HEX" | "refused STATUS SIGNAL"
+//   dec MSG HEX                       -> "ok COUNTER V1 V2 ..." | "refused STATUS SIGNAL"
+// Values are the message's signals after CRC and counter, in DBC order (integers and bools as
+// numbers); output doubles in %.17g.
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "steerfeel/can/codec.h"
+
+namespace {
+
+using namespace steerfeel::can;
+
+std::string Hex(const std::uint8_t* p, std::size_t n) {
+  std::string s;
+  char b[3];
+  for (std::size_t i = 0; i < n; ++i) {
+    std::snprintf(b, sizeof b, "%02X", p[i]);
+    s += b;
+  }
+  return s;
+}
+
+std::string Num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+std::string Refused(CodecStatus s, const char* signal) {
+  std::string st = ToString(s);
+  for (char& c : st) if (c == ' ') c = '_';
+  return "refused " + st + " " + (signal != nullptr ? signal : "-");
+}
+
+template <class T>
+std::string Enc(const T& m, int counter) {
+  std::uint8_t out[8];
+  const EncodeResult r = Encode(m, static_cast<std::uint8_t>(counter), out);
+  if (!r.ok()) return Refused(r.status, r.signal);
+  return "ok " + Hex(out, T::kSpec.dlc);
+}
+
+std::string Line(const std::string& line) {
+  std::istringstream in(line);
+  std::string cmd, msg;
+  in >> cmd;
+  if (cmd == "spec") {
+    std::string s;
+    for (const FrameSpec& f : kFrameSpecs) {
+      s += "spec " + std::string(f.name) + " " + std::to_string(f.frame_id) + " " +
+           std::to_string(f.dlc) + " " + std::to_string(f.cycle_time_ms) + " " +
+           std::to_string(f.data_id) + "\n";
+    }
+    s += "end";
+    return s;
+  }
+  in >> msg;
+  if (cmd == "enc") {
+    int counter = 0;
+    in >> counter;
+    std::vector<double> v;
+    std::string tok;
+    // strtod, not operator>>: it reads "nan" and "inf" too.
+    while (in >> tok) v.push_back(std::strtod(tok.c_str(), nullptr));
+    // Integers are passed through long so that out-of-range integers reach the codec as the
+    // wrong values they are (e.g. 8388608 counts), not clamped here.
+    auto i32 = [](double d) { return static_cast<std::int32_t>(static_cast<long long>(d)); };
+    auto u8 = [](double d) { return static_cast<std::uint8_t>(static_cast<long long>(d)); };
+    if (msg == "FFB_TorqueCmd" && v.size() == 3) return Enc(FfbTorqueCmd{v[0] != 0, u8(v[1]), v[2]}, counter);
+    if (msg == "RACK_PosCmd" && v.size() == 3) return Enc(RackPosCmd{v[0] != 0, v[1], v[2]}, counter);
+    if (msg == "VEH_Speed" && v.size() == 1) return Enc(VehSpeed{v[0]}, counter);
+    if (msg == "FFB_Status" && v.size() == 4) return Enc(FfbStatus{u8(v[0]), i32(v[1]), v[2], v[3]}, counter);
+    if (msg == "RACK_Status" && v.size() == 4) return Enc(RackStatus{u8(v[0]), v[1], v[2], v[3]}, counter);
+    return "error bad enc line";
+  }
+  if (cmd == "dec") {
+    std::string hex;
+    in >> hex;
+    std::vector<std::uint8_t> d;
+    for (std::size_t i = 0; i + 1 < hex.size(); i += 2) {
+      d.push_back(static_cast<std::uint8_t>(std::strtoul(hex.substr(i, 2).c_str(), nullptr, 16)));
+    }
+    DecodeResult r;
+    std::string vals;
+    if (msg == "FFB_TorqueCmd") {
+      FfbTorqueCmd m{};
+      r = Decode(d.data(), d.size(), &m);
+      vals = Num(m.enable) + " " + Num(m.mode) + " " + Num(m.torque_setpoint_Nm);
+    } else if (msg == "RACK_PosCmd") {
+      RackPosCmd m{};
+      r = Decode(d.data(), d.size(), &m);
+      vals = Num(m.enable) + " " + Num(m.pinion_reference_rad) + " " + Num(m.speed_limit_rads);
+    } else if (msg == "VEH_Speed") {
+      VehSpeed m{};
+      r = Decode(d.data(), d.size(), &m);
+      vals = Num(m.speed_mps);
+    } else if (msg == "FFB_Status") {
+      FfbStatus m{};
+      r = Decode(d.data(), d.size(), &m);
+      vals = Num(m.faults) + " " + Num(m.rotor_position_counts) + " " + Num(m.speed_rads) + " " +
+             Num(m.torque_estimate_Nm);
+    } else if (msg == "RACK_Status") {
+      RackStatus m{};
+      r = Decode(d.data(), d.size(), &m);
+      vals = Num(m.faults) + " " + Num(m.pinion_angle_rad) + " " + Num(m.pinion_rate_rads) + " " +
+             Num(m.load_Nm);
+    } else {
+      return "error bad dec line";
+    }
+    if (!r.ok()) return Refused(r.status, r.signal);
+    return "ok " + std::to_string(r.counter) + " " + vals;
+  }
+  return "error unknown command";
+}
+
+}  // namespace
+
+int main() {
+  std::string line;
+  while (std::getline(std::cin, line)) {
+    if (line.empty()) continue;
+    std::cout << Line(line) << "\n";
+  }
+  return 0;
+}
