@@ -6,6 +6,7 @@
 // Values are the message's signals after CRC and counter, in DBC order (integers and bools as
 // numbers); output doubles in %.17g.
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -49,6 +50,17 @@ std::string Enc(const T& m, int counter) {
   return "ok " + Hex(out, T::kSpec.dlc);
 }
 
+template <class I32, class U8, class B1>
+std::string Encode1(const std::string& msg, int counter, const std::vector<double>& v, I32 i32,
+                    U8 u8, B1 b1) {
+  if (msg == "FFB_TorqueCmd" && v.size() == 3) return Enc(FfbTorqueCmd{b1(v[0]), u8(v[1]), v[2]}, counter);
+  if (msg == "RACK_PosCmd" && v.size() == 3) return Enc(RackPosCmd{b1(v[0]), v[1], v[2]}, counter);
+  if (msg == "VEH_Speed" && v.size() == 1) return Enc(VehSpeed{v[0]}, counter);
+  if (msg == "FFB_Status" && v.size() == 4) return Enc(FfbStatus{u8(v[0]), i32(v[1]), v[2], v[3]}, counter);
+  if (msg == "RACK_Status" && v.size() == 4) return Enc(RackStatus{u8(v[0]), v[1], v[2], v[3]}, counter);
+  return "error bad enc line";
+}
+
 std::string Line(const std::string& line) {
   std::istringstream in(line);
   std::string cmd, msg;
@@ -71,16 +83,23 @@ std::string Line(const std::string& line) {
     std::string tok;
     // strtod, not operator>>: it reads "nan" and "inf" too.
     while (in >> tok) v.push_back(std::strtod(tok.c_str(), nullptr));
-    // Integers are passed through long so that out-of-range integers reach the codec as the
-    // wrong values they are (e.g. 8388608 counts), not clamped here.
-    auto i32 = [](double d) { return static_cast<std::int32_t>(static_cast<long long>(d)); };
-    auto u8 = [](double d) { return static_cast<std::uint8_t>(static_cast<long long>(d)); };
-    if (msg == "FFB_TorqueCmd" && v.size() == 3) return Enc(FfbTorqueCmd{v[0] != 0, u8(v[1]), v[2]}, counter);
-    if (msg == "RACK_PosCmd" && v.size() == 3) return Enc(RackPosCmd{v[0] != 0, v[1], v[2]}, counter);
-    if (msg == "VEH_Speed" && v.size() == 1) return Enc(VehSpeed{v[0]}, counter);
-    if (msg == "FFB_Status" && v.size() == 4) return Enc(FfbStatus{u8(v[0]), i32(v[1]), v[2], v[3]}, counter);
-    if (msg == "RACK_Status" && v.size() == 4) return Enc(RackStatus{u8(v[0]), v[1], v[2], v[3]}, counter);
-    return "error bad enc line";
+    // Integer fields: a value the C++ field type cannot hold exactly is a harness error, never
+    // wrapped or clamped into something the codec might accept.
+    bool representable = true;
+    auto i32 = [&](double d) {
+      if (!(d >= -2147483648.0 && d <= 2147483647.0) || d != std::trunc(d)) representable = false;
+      return representable ? static_cast<std::int32_t>(d) : 0;
+    };
+    auto u8 = [&](double d) {
+      if (!(d >= 0.0 && d <= 255.0) || d != std::trunc(d)) representable = false;
+      return representable ? static_cast<std::uint8_t>(d) : std::uint8_t{0};
+    };
+    auto b1 = [&](double d) {
+      if (d != 0.0 && d != 1.0) representable = false;
+      return d == 1.0;
+    };
+    std::string r = Encode1(msg, counter, v, i32, u8, b1);
+    return representable ? r : "error unrepresentable value";
   }
   if (cmd == "dec") {
     std::string hex;
