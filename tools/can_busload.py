@@ -84,12 +84,14 @@ def parse_cycle(text):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("dbc", nargs="?", default=DEFAULT_DBC, help="CAN database (default: %(default)s)")
+    ap.add_argument("dbc", nargs="?", default=DEFAULT_DBC,
+                    help="CAN database (default: %(default)s)")
     ap.add_argument("--bitrate", type=int, action="append",
                     help="bit/s (repeatable; default 1000000 and 500000)")
     ap.add_argument("--cycle", type=parse_cycle, action="append", default=[],
                     help="override a message's cycle time, NAME=MS (repeatable)")
-    ap.add_argument("--max-load", type=float, help="fail (exit 1) if the load exceeds this fraction")
+    ap.add_argument("--max-load", type=float,
+                    help="fail (exit 1) if the load exceeds this fraction")
     ap.add_argument("--markdown", action="store_true", help="print a Markdown table")
     args = ap.parse_args(argv)
 

@@ -53,11 +53,14 @@ std::string Enc(const T& m, int counter) {
 template <class I32, class U8, class B1>
 std::string Encode1(const std::string& msg, int counter, const std::vector<double>& v, I32 i32,
                     U8 u8, B1 b1) {
-  if (msg == "FFB_TorqueCmd" && v.size() == 3) return Enc(FfbTorqueCmd{b1(v[0]), u8(v[1]), v[2]}, counter);
-  if (msg == "RACK_PosCmd" && v.size() == 3) return Enc(RackPosCmd{b1(v[0]), v[1], v[2]}, counter);
-  if (msg == "VEH_Speed" && v.size() == 1) return Enc(VehSpeed{v[0]}, counter);
-  if (msg == "FFB_Status" && v.size() == 4) return Enc(FfbStatus{u8(v[0]), i32(v[1]), v[2], v[3]}, counter);
-  if (msg == "RACK_Status" && v.size() == 4) return Enc(RackStatus{u8(v[0]), v[1], v[2], v[3]}, counter);
+  const std::size_t n = v.size();
+  if (msg == "FFB_TorqueCmd" && n == 3) return Enc(FfbTorqueCmd{b1(v[0]), u8(v[1]), v[2]}, counter);
+  if (msg == "RACK_PosCmd" && n == 3) return Enc(RackPosCmd{b1(v[0]), v[1], v[2]}, counter);
+  if (msg == "VEH_Speed" && n == 1) return Enc(VehSpeed{v[0]}, counter);
+  if (msg == "FFB_Status" && n == 4) {
+    return Enc(FfbStatus{u8(v[0]), i32(v[1]), v[2], v[3]}, counter);
+  }
+  if (msg == "RACK_Status" && n == 4) return Enc(RackStatus{u8(v[0]), v[1], v[2], v[3]}, counter);
   return "error bad enc line";
 }
 

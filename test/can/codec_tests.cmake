@@ -3,7 +3,8 @@
 # include()d from test/can/CMakeLists.txt.
 
 add_executable(can_codec_test ${CMAKE_CURRENT_LIST_DIR}/codec_test.cc)
-target_link_libraries(can_codec_test PRIVATE steerfeel_can_codec GTest::gtest_main steerfeel_options)
+target_link_libraries(can_codec_test PRIVATE steerfeel_can_codec GTest::gtest_main
+                      steerfeel_options)
 gtest_discover_tests(can_codec_test TEST_PREFIX "can." DISCOVERY_TIMEOUT 60)
 
 # Encodes/decodes lines of physical values read from stdin (test/can/codec_independent_test.py).

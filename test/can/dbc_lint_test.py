@@ -92,9 +92,11 @@ def lint(db):
 
 def broken_copies(text):
     """DBC texts that each break one rule (the lint must catch every one)."""
-    yield "counter 5 bit", text.replace("FFB_Status_Counter : 8|4@1+", "FFB_Status_Counter : 8|5@1+",
-                                        1).replace("FFB_Faults : 12|4@1+", "FFB_Faults : 13|3@1+", 1)
-    yield "CRC not at byte 0", text.replace("FFB_TorqueCmd_CRC : 0|8@1+", "FFB_TorqueCmd_CRC : 32|8@1+", 1)
+    yield "counter 5 bit", text.replace(
+        "FFB_Status_Counter : 8|4@1+", "FFB_Status_Counter : 8|5@1+", 1).replace(
+        "FFB_Faults : 12|4@1+", "FFB_Faults : 13|3@1+", 1)
+    yield "CRC not at byte 0", text.replace(
+        "FFB_TorqueCmd_CRC : 0|8@1+", "FFB_TorqueCmd_CRC : 32|8@1+", 1)
     yield "CRC 7 bit", text.replace("RACK_Status_CRC : 0|8@1+", "RACK_Status_CRC : 0|7@1+", 1)
     yield "no cycle time", text.replace('BA_ "GenMsgCycleTime" BO_ 288 2;\n', "", 1)
     yield "no data id", text.replace('BA_ "E2E_DataID" BO_ 544 4640;\n', "", 1)

@@ -146,7 +146,8 @@ struct RackStatus {
   std::uint8_t faults = 0;            // RACK_Faults: bit field, [0, 15]
   double pinion_angle_rad = 0.0;      // RACK_PinionAngle: + left, [-32.768, 32.767], 0.001
   double pinion_rate_rads = 0.0;      // RACK_PinionRate: + left, [-32.768, 32.767], 0.001
-  double load_Nm = 0.0;               // RACK_Load: + pushes towards + angle, [-327.68, 327.67], 0.01
+  double load_Nm = 0.0;               // RACK_Load: + pushes towards + angle,
+                                      // [-327.68, 327.67], 0.01
 };
 
 /// Every message of the DBC, in DBC order.
