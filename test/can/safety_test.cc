@@ -331,6 +331,15 @@ TEST(CommandTimeout, RampsToZeroWithinTimeoutPlusRampThenDisables) {
   EXPECT_EQ(b.s.counters().command_timeouts, 1);
 }
 
+TEST(CommandTimeout, RampActsOnTheClampedTorque) {
+  Bench b;
+  b.Settle(50.0);  // sent: 12 N m
+  b.command_on = false;
+  // 335 ms: gain 0.5 of the clamped 12 N m = 6 N m (not 0.5 * 50 clamped to 12).
+  const FfbCommandOut out = b.Run(301, 335);
+  EXPECT_NEAR(out.torque_setpoint_Nm, 6.0, kTol);
+}
+
 TEST(CommandTimeout, RampIsExactForIrregularSends) {
   Bench b;
   b.Settle(6.0);
@@ -724,6 +733,17 @@ TEST(Shutdown, ZeroDisabledAndCompleteAfterTheFrames) {
   EXPECT_TRUE(b.s.ShutdownComplete());
   b.Run(307, 320);
   EXPECT_TRUE(b.s.ShutdownComplete());
+}
+
+TEST(Shutdown, CompleteNeedsTheFramesOfBoth) {
+  SafetyStage s{SafetyParams{}};
+  s.Shutdown();
+  for (int i = 1; i <= 5; ++i) s.NextRackCommand(Ms(2 * i));
+  s.NextFfbCommand(Ms(10));
+  s.NextFfbCommand(Ms(11));
+  EXPECT_FALSE(s.ShutdownComplete());  // 5 rack frames, 2 FFb frames of 3
+  s.NextFfbCommand(Ms(12));
+  EXPECT_TRUE(s.ShutdownComplete());
 }
 
 TEST(Shutdown, DuringRampZeroAtOnce) {
