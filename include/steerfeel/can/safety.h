@@ -20,7 +20,8 @@
 //    last command + command_timeout_s + ramp_down_s; the frame that carries 0 with gain 0 has
 //    enable false, mode off (and the rack is disabled from then on). Validate() requires
 //    max_torque_Nm / ramp_down_s <= max_torque_rate_Nm_per_s so the slew limit never delays
-//    this. A fresh command re-enables at once with gain 0, rising to 1 within ramp_up_s.
+//    this. A fresh command (statuses healthy) re-enables at once with the gain where it is
+//    (0 after a full ramp), rising by dt / ramp_up_s per send: a fade-in, no jump.
 //  3 Status missing: no accepted FFB_Status (RACK_Status) for longer than its
 //    *_status_timeout_s (also: none yet) latches kSafetyFfbStatusMissing
 //    (kSafetyRackStatusMissing). FFb status missing trips the torque like rule 2 (a torque loop
