@@ -219,8 +219,10 @@ FfbCommandOut SafetyStage::NextFfbCommand(double now_s) {
     torque_limited_ = false;
     return out;
   }
+  // Judged by the states themselves, not by `since`, so a NaN time can never read as healthy.
+  const bool healthy = CommandFresh(now_s) && !ffb_.missing && !ffb_.counter_fault &&
+                       ffb_.faults == 0;
   const double since = FfbUnhealthySince(now_s);
-  const bool healthy = since == kInf;
   if (healthy) {
     gain_ = std::min(1.0, gain_ + dt / p_.ramp_up_s);
   } else {

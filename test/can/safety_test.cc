@@ -759,6 +759,34 @@ TEST(Shutdown, DuringRampZeroAtOnce) {
   EXPECT_FALSE(Has(b.s.Faults(Ms(336)), kSafetyTorqueLimited));
 }
 
+// A NaN timestamp from the gateway (a broken clock) must not make anything healthy or NaN.
+TEST(Robustness, NonFiniteTimesAreNeverHealthy) {
+  Bench b;
+  b.Settle(6.0);
+  b.s.OnFfbStatus(kNaN, true, b.ffb_counter, 0);  // a status "received" at NaN
+  b.ffb_on = false;
+  FfbCommandOut out;
+  for (int k = 301; k <= 400; ++k) {
+    b.s.OnCommand(Ms(k), 6.0, 0.0);
+    out = b.s.NextFfbCommand(Ms(k));
+    ASSERT_TRUE(std::isfinite(out.torque_setpoint_Nm));
+  }
+  EXPECT_TRUE(Has(b.s.Faults(Ms(400)), kSafetyFfbStatusMissing));
+  EXPECT_FALSE(out.enable);
+  // A command at NaN: not fresh, the FFb ramps down; NaN send times give finite frames.
+  Bench c;
+  c.Settle(6.0);
+  c.s.OnCommand(kNaN, 6.0, 0.0);
+  out = c.s.NextFfbCommand(kNaN);
+  EXPECT_EQ(out.torque_setpoint_Nm, 6.0);
+  EXPECT_TRUE(Has(c.s.Faults(Ms(301)), kSafetyCommandTimeout));
+  c.command_on = false;
+  out = c.Run(301, 400);
+  EXPECT_FALSE(out.enable);
+  EXPECT_FALSE(c.rack_out.enable);
+  EXPECT_EQ(out.torque_setpoint_Nm, 0.0);
+}
+
 // ---- Property test ---------------------------------------------------------------------------
 
 // Uniform [0, 1) from raw mt19937_64 bits (no standard distribution: deterministic everywhere).

@@ -187,7 +187,8 @@ class SafetyStage {
   static void ObserveRx(Rx& rx, SafetyRxCounters& n, double timeout_s, double now_s);
   bool CommandFresh(double now_s) const;
   bool Missing(const Rx& rx, double timeout_s, double now_s) const;
-  // Earliest time from which the FFb has been unhealthy (-inf: always), or +inf if healthy.
+  // Earliest time from which the FFb has been unhealthy (-inf: always), +inf if healthy; only
+  // for the ramp's timing (the health itself is judged from the states).
   double FfbUnhealthySince(double now_s) const;
   bool RackHealthy(double now_s) const;
 
