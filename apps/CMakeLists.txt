@@ -31,3 +31,12 @@ steerfeel_add_app(steerfeel-replay steerfeel_replay.cc steerfeel_lcm steerfeel_s
 steerfeel_add_app(steerfeel-feel-node steerfeel_feel_node.cc steerfeel_lcm steerfeel_config)
 steerfeel_add_app(steerfeel-plant-node steerfeel_plant_node.cc steerfeel_lcm steerfeel_realtime)
 steerfeel_add_app(steerfeel-spy steerfeel_spy.cc steerfeel_lcm)
+# CAN (src/can): the gateway between LCM and the rig's bus; virtual actuators on the bus.
+steerfeel_add_app(steerfeel-can-gateway steerfeel_can_gateway.cc steerfeel_can_gateway_lib
+                  steerfeel_lcm steerfeel_config nlohmann_json::nlohmann_json)
+add_library(steerfeel_virtual_actuators STATIC virtual_actuators.cc)
+target_include_directories(steerfeel_virtual_actuators PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(steerfeel_virtual_actuators PUBLIC steerfeel_sim steerfeel_can_codec
+                      steerfeel_can PRIVATE steerfeel_options)
+steerfeel_add_app(steerfeel-can-actuators steerfeel_can_actuators.cc steerfeel_virtual_actuators
+                  steerfeel_realtime)

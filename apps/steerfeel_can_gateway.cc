@@ -11,6 +11,10 @@
 //       [--command-timeout-s S] [--ramp-down-s S] [--duration-s S]
 #include <poll.h>
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -293,6 +297,11 @@ int main(int argc, char** argv) {
   cli.add_option("--command-timeout-s", gp.safety.command_timeout_s,
                  "no command this long: torque ramps to zero, then the FFb is disabled (0.010)");
   cli.add_option("--ramp-down-s", gp.safety.ramp_down_s, "the ramp to zero (0.050)");
+  cli.add_option("--ramp-up-s", gp.safety.ramp_up_s, "the fade-in after a trip (0.200)");
+  cli.add_option("--ffb-status-timeout-s", gp.safety.ffb_status_timeout_s,
+                 "no FFB_Status this long: fault, torque ramps to zero (0.005)");
+  cli.add_option("--rack-status-timeout-s", gp.safety.rack_status_timeout_s,
+                 "no RACK_Status this long: fault, rack disabled (0.010)");
   cli.add_option("--duration-s", duration_s, "stop after this long (default: until a signal)")
       ->check(CLI::NonNegativeNumber);
   cli.footer("Exit status: 0 stopped by SIGINT/SIGTERM or --duration-s after the disabling\n"
@@ -365,8 +374,10 @@ int main(int argc, char** argv) {
       if (!node.SpinOnce()) {
         app.Error("--lcm-url " + url + ": the LCM connection failed");
         core.Shutdown();
-        for (int i = 0; i < 10 && !core.ShutdownComplete(); ++i) {
-          node.SendDue(apps::WallSeconds() + 1.0);
+        const double until = apps::WallSeconds() + 0.1;
+        while (!core.ShutdownComplete() && apps::WallSeconds() < until) {
+          node.SendDue(apps::WallSeconds());
+          ::usleep(200);
         }
         rc = apps::kExitFailed;
         break;

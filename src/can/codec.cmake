@@ -25,7 +25,8 @@ endif()
 
 enable_language(C)
 
-set(STEERFEEL_CAN_DBC ${PROJECT_SOURCE_DIR}/config/can/steerfeel_rig.dbc)
+set(STEERFEEL_CAN_DBC ${PROJECT_SOURCE_DIR}/config/can/steerfeel_rig.dbc CACHE FILEPATH
+    "The CAN database the codec is generated from (a DBC of your own: docs/can.md)")
 # Generated into generated/steerfeel/can so that it is included as "steerfeel/can/steerfeel_rig.h".
 set(STEERFEEL_CAN_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(_steerfeel_can_gen_out ${STEERFEEL_CAN_GENERATED_DIR}/steerfeel/can)
@@ -35,11 +36,21 @@ add_custom_command(
   COMMAND "${STEERFEEL_PYTHON}" -m cantools generate_c_source ${STEERFEEL_CAN_DBC}
           --database-name steerfeel_rig --use-round -o ${_steerfeel_can_gen_out}
   DEPENDS ${STEERFEEL_CAN_DBC}
-  COMMENT "cantools: generating the CAN codec from config/can/steerfeel_rig.dbc"
+  COMMENT "cantools: generating the CAN codec from ${STEERFEEL_CAN_DBC}"
+  VERBATIM)
+# The DBC's text, so that `steerfeel-can-gateway --dbc FILE` can refuse a database other than
+# the one its codec was generated from (steerfeel/can/steerfeel_rig_dbc.h: kBuiltDbcText).
+add_custom_command(
+  OUTPUT ${_steerfeel_can_gen_out}/steerfeel_rig_dbc.h
+  COMMAND ${CMAKE_COMMAND} -DIN=${STEERFEEL_CAN_DBC} -DOUT=${_steerfeel_can_gen_out}/steerfeel_rig_dbc.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_dbc.cmake
+  DEPENDS ${STEERFEEL_CAN_DBC} ${PROJECT_SOURCE_DIR}/cmake/embed_dbc.cmake
+  COMMENT "embedding ${STEERFEEL_CAN_DBC}"
   VERBATIM)
 
 add_library(steerfeel_can_codec STATIC
   ${_steerfeel_can_gen_out}/steerfeel_rig.c
+  ${_steerfeel_can_gen_out}/steerfeel_rig_dbc.h
   ${CMAKE_CURRENT_SOURCE_DIR}/e2e.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/codec.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/rig_adapter.cc)

@@ -1,0 +1,327 @@
+#!/usr/bin/env python3
+"""steerfeel-can-gateway on a real vcan interface (inside tools/vcan-vm), with can-utils and
+python cantools as independent peers:
+
+- actuator status frames are made here with cantools from the DBC and a CRC-8/SAE-J1850 of
+  this file's own, sent on a raw CAN socket (Python's socket module);
+- commands come over LCM (udpm on the VM's loopback: the VM has no network);
+- candump records the bus; its log (left in the build tree) is decoded with cantools and every
+  frame the gateway sent is checked: E2E CRC, alive counter +1 mod 16, torque clamp, slew-rate
+  limit, the ramp to zero after the commands stop, disable after it, and zero torque with the
+  FFb disabled after SIGTERM;
+- cansend injects a foreign frame, a status frame with a bad CRC and one with a wrong length:
+  the gateway rejects and counts each (its --stats-json);
+- RIG_STATE carries the wheel angle the rotor counts mean (9216 counts = pi/2 rad at 1:9).
+
+usage: gateway_test.py GATEWAY DBC OUTDIR"""
+import json
+import math
+import os
+import signal
+import socket
+import struct
+import subprocess
+import sys
+import threading
+import time
+import unittest
+
+if os.environ.get("STEERFEEL_LCM_PYTHONPATH"):
+    sys.path.insert(0, os.environ["STEERFEEL_LCM_PYTHONPATH"])
+import cantools  # noqa: E402
+import lcm  # noqa: E402
+from steerfeel import feedback_cmd_t, rig_state_t, status_t  # noqa: E402
+
+GATEWAY, DBC, OUT = None, None, None
+IFACE = "vgw0"
+URL = "udpm://239.255.76.67:7667?ttl=0"
+
+# The gateway's documented safety defaults (docs/can-safety.md), used as the test's limits.
+MAX_TORQUE, MAX_RATE, CMD_TIMEOUT, RAMP_DOWN = 12.0, 1000.0, 0.010, 0.050
+# The test relaxes only the status timeouts (the VM's emulated CPU cannot promise a 1 ms Python
+# sender); the status-timeout rule itself is tested in can_safety_test.
+STATUS_TIMEOUT = 0.2
+
+
+def crc8_sae_j1850(data):
+    """CRC-8/SAE-J1850: poly 0x1D, init 0xFF, no reflection, xorout 0xFF (check 0x4B)."""
+    crc = 0xFF
+    for b in data:
+        crc ^= b
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return crc ^ 0xFF
+
+
+assert crc8_sae_j1850(b"123456789") == 0x4B
+
+
+def data_id(msg):
+    return int(msg.dbc.attributes["E2E_DataID"].value)
+
+
+def protect(msg, payload):
+    """Byte 0 = CRC over [DataID low, DataID high, payload[1:]]."""
+    d = data_id(msg)
+    b = bytearray(payload)
+    b[0] = crc8_sae_j1850(bytes([d & 0xFF, d >> 8]) + bytes(b[1:]))
+    return bytes(b)
+
+
+def crc_ok(msg, payload):
+    return protect(msg, payload)[0] == payload[0]
+
+
+def sh(cmd, check=True):
+    return subprocess.run(cmd, shell=True, check=check)
+
+
+class CanSender:
+    def __init__(self, iface):
+        self.s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
+        self.s.bind((iface,))
+
+    def send(self, can_id, data):
+        self.s.send(struct.pack("=IB3x8s", can_id, len(data), bytes(data).ljust(8, b"\0")))
+
+    def close(self):
+        self.s.close()
+
+
+class StatusSender(threading.Thread):
+    """FFB_Status every 1 ms and RACK_Status every 2 ms, as the actuators would (roughly)."""
+
+    def __init__(self, db, counts, pinion):
+        super().__init__(daemon=True)
+        self.db, self.counts, self.pinion = db, counts, pinion
+        self.stop = threading.Event()
+
+    def run(self):
+        ffb = self.db.get_message_by_name("FFB_Status")
+        rack = self.db.get_message_by_name("RACK_Status")
+        tx = CanSender(IFACE)
+        k = 0
+        while not self.stop.is_set():
+            sig = {"FFB_Status_CRC": 0, "FFB_Status_Counter": k % 16, "FFB_Faults": 0,
+                   "FFB_RotorPosition": self.counts, "FFB_Speed": 0.0,
+                   "FFB_TorqueEstimate": 0.0}
+            tx.send(ffb.frame_id, protect(ffb, ffb.encode(sig, strict=True)))
+            if k % 2 == 0:
+                sig = {"RACK_Status_CRC": 0, "RACK_Status_Counter": (k // 2) % 16,
+                       "RACK_Faults": 0, "RACK_PinionAngle": self.pinion,
+                       "RACK_PinionRate": 0.0, "RACK_Load": 0.0}
+                tx.send(rack.frame_id, protect(rack, rack.encode(sig, strict=True)))
+            k += 1
+            time.sleep(0.001)
+        tx.close()
+
+
+class GatewayOnVcan(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        sh("ip link del dev %s 2>/dev/null" % IFACE, check=False)
+        sh("ip link add dev %s type vcan && ip link set up %s" % (IFACE, IFACE))
+        # LCM's UDP multicast on the VM's own loopback (no network in the VM).
+        sh("ip link set lo multicast on")
+        sh("ip route add 224.0.0.0/4 dev lo 2>/dev/null", check=False)
+        cls.db = cantools.database.load_file(DBC, strict=True)
+        os.makedirs(OUT, exist_ok=True)
+        cls.candump_path = os.path.join(OUT, "gateway_candump.log")
+        cls.gw_log = os.path.join(OUT, "gateway_own.log")
+        cls.stats_path = os.path.join(OUT, "gateway_stats.json")
+        for p in (cls.candump_path, cls.gw_log, cls.stats_path):
+            if os.path.exists(p):
+                os.remove(p)
+        cls.run_chain()
+
+    @classmethod
+    def tearDownClass(cls):
+        sh("ip link del dev %s" % IFACE, check=False)
+
+    @classmethod
+    def run_chain(cls):
+        lc = lcm.LCM(URL)
+        cls.rig_states, cls.statuses = [], []
+        lc.subscribe("STEERFEEL_RIG_STATE",
+                     lambda ch, d: cls.rig_states.append(rig_state_t.decode(d)))
+        lc.subscribe("STEERFEEL_STATUS", lambda ch, d: cls.statuses.append(status_t.decode(d)))
+        dump_out = open(cls.candump_path + ".tmp", "w")
+        dump = subprocess.Popen(["candump", "-L", IFACE], stdout=dump_out)
+        status = StatusSender(cls.db, counts=9216, pinion=0.5)
+        status.start()
+        time.sleep(0.5)  # candump has no ready signal
+        gw = subprocess.Popen([GATEWAY, "--iface", IFACE, "--lcm-url", URL, "--dbc", DBC,
+                               "--candump-log", cls.gw_log, "--stats-json", cls.stats_path,
+                               "--ffb-status-timeout-s", str(STATUS_TIMEOUT),
+                               "--rack-status-timeout-s", str(STATUS_TIMEOUT)],
+                              stderr=subprocess.PIPE, text=True)
+        seq = [0]
+
+        def publish(torque, seconds):
+            end = time.time() + seconds
+            while time.time() < end:
+                seq[0] += 1
+                m = feedback_cmd_t()
+                m.time_s = seq[0] * 0.001
+                m.sequence = seq[0]
+                m.torque_ref_Nm = torque
+                m.pinion_reference_rad = 0.25
+                m.answers_sequence = seq[0]
+                lc.publish("STEERFEEL_FEEDBACK_CMD", m.encode())
+                while lc.handle_timeout(0) > 0:
+                    pass
+                time.sleep(0.001)
+
+        def listen(seconds):
+            end = time.time() + seconds
+            while time.time() < end:
+                lc.handle_timeout(10)
+
+        try:
+            listen(0.5)
+            publish(3.0, 1.5)     # held: after the fade-in, 3 N m exactly
+            publish(20.0, 0.5)    # clamped to 12 N m
+            publish(-20.0, 0.5)   # -12 N m, slew-limited on the way
+            cls.last_cmd_wall = time.time()
+            listen(0.5)           # no command: ramp to 0, then disabled
+            tx = CanSender(IFACE)
+            tx.send(0x7AB, b"\x01\x02")                # foreign
+            tx.send(0x210, b"\x00" * 8)                # FFB_Status with a bad CRC (see below)
+            tx.send(0x210, b"\x00")                    # FFB_Status of the wrong length
+            tx.close()
+            listen(0.3)
+            publish(3.0, 0.5)     # commands again: re-enabled, fading in
+            gw.send_signal(signal.SIGTERM)
+            cls.gw_err = gw.communicate(timeout=20)[1]
+            cls.gw_rc = gw.returncode
+            listen(0.3)
+        finally:
+            if gw.poll() is None:
+                gw.kill()
+            status.stop.set()
+            status.join()
+            time.sleep(0.2)
+            dump.terminate()
+            dump.wait(timeout=10)
+            dump_out.close()
+            os.replace(cls.candump_path + ".tmp", cls.candump_path)
+        cls.frames = []  # (time, id, bytes)
+        with open(cls.candump_path) as f:
+            for line in f:
+                t, _, fr = line.split()
+                cid, data = fr.split("#")
+                cls.frames.append((float(t.strip("()")), int(cid, 16), bytes.fromhex(data)))
+
+    def sent(self, name):
+        m = self.db.get_message_by_name(name)
+        return m, [(t, d) for t, cid, d in self.frames if cid == m.frame_id]
+
+    def test_exits_zero_after_sigterm(self):
+        self.assertEqual(self.gw_rc, 0, self.gw_err)
+
+    def test_every_sent_frame_is_e2e_protected_with_a_running_counter(self):
+        for name in ("FFB_TorqueCmd", "RACK_PosCmd"):
+            m, frames = self.sent(name)
+            self.assertGreater(len(frames), 100, name)
+            prev = None
+            for t, d in frames:
+                self.assertEqual(len(d), m.length)
+                self.assertTrue(crc_ok(m, d), "%s at %.6f: bad CRC %s" % (name, t, d.hex()))
+                c = m.decode(d)[name + "_Counter"]
+                if prev is not None:
+                    self.assertEqual(c, (prev + 1) % 16, "%s at %.6f" % (name, t))
+                prev = c
+
+    def test_the_bad_crc_status_frame_would_really_fail_the_crc(self):
+        m = self.db.get_message_by_name("FFB_Status")
+        self.assertFalse(crc_ok(m, b"\x00" * 8))
+
+    def torques(self):
+        m, frames = self.sent("FFB_TorqueCmd")
+        out = []
+        for t, d in frames:
+            s = m.decode(d, decode_choices=False)
+            out.append((t, s["FFB_TorqueSetpoint"], s["FFB_Enable"], s["FFB_Mode"]))
+        return out
+
+    def test_torque_is_held_clamped_and_slew_limited(self):
+        tq = self.torques()
+        values = [v for _, v, _, _ in tq]
+        self.assertIn(3.0, [round(v, 3) for v in values])
+        self.assertAlmostEqual(max(values), MAX_TORQUE, places=3)
+        self.assertAlmostEqual(min(values), -MAX_TORQUE, places=3)
+        for (t0, v0, _, _), (t1, v1, _, _) in zip(tq, tq[1:]):
+            # Slew: at most the rate over the time between the gateway's sends (candump's receive
+            # times; +1 ms for their jitter) and one DBC resolution step.
+            self.assertLessEqual(abs(v1 - v0), MAX_RATE * (t1 - t0 + 0.001) + 0.001,
+                                 "step %.3f -> %.3f at %.6f" % (v0, v1, t1))
+            self.assertLessEqual(abs(v1), MAX_TORQUE + 1e-9)
+
+    def test_torque_ramps_to_zero_after_the_commands_stop_then_the_ffb_is_disabled(self):
+        tq = self.torques()
+        # The last frame at full -12 N m, then the ramp: magnitudes never grow until 0.
+        i_full = max(i for i, (_, v, _, _) in enumerate(tq) if abs(v + MAX_TORQUE) < 1e-3 and
+                     i < len(tq) - 1 and abs(tq[i + 1][1]) < MAX_TORQUE - 1e-3)
+        i_zero = next(i for i in range(i_full, len(tq)) if tq[i][1] == 0.0)
+        for a, b in zip(tq[i_full:i_zero], tq[i_full + 1:i_zero + 1]):
+            self.assertLessEqual(abs(b[1]), abs(a[1]) + 1e-9)
+        # 12 N m to 0 within the documented ramp, + 5 ms: the last full frame may go out up to
+        # one 1 ms send slot before the trip, and the emulated CPU may delay a send by a few ms.
+        self.assertLessEqual(tq[i_zero][0] - tq[i_full][0], RAMP_DOWN + 0.005)
+        # ... and the FFb is disabled once it is 0, until commands come again.
+        j = i_zero + 1
+        while j < len(tq) and tq[j][2] == 1:
+            self.assertEqual(tq[j][1], 0.0)
+            j += 1
+        self.assertLess(j, len(tq))
+        self.assertEqual((tq[j][2], tq[j][3]), (0, 0))
+
+    def test_zero_torque_and_disabled_after_sigterm(self):
+        tq = self.torques()
+        self.assertGreaterEqual(len(tq), 3)
+        for t, v, en, mode in tq[-3:]:
+            self.assertEqual((v, en, mode), (0.0, 0, 0), "frame at %.6f" % t)
+        # Before SIGTERM it was commanding torque again (the re-enable after the timeout).
+        self.assertTrue(any(en == 1 and v > 0 for _, v, en, _ in tq[-300:]))
+
+    def test_rejected_frames_are_counted(self):
+        with open(self.stats_path) as f:
+            st = json.load(f)
+        self.assertEqual(st["gateway"]["foreign"], 1, st)
+        self.assertEqual(st["gateway"]["malformed"], 1, st)
+        self.assertEqual(st["safety"]["ffb"]["crc_errors"], 1, st)
+        self.assertEqual(st["gateway"]["id_conflicts"], 0, st)
+        self.assertGreaterEqual(st["safety"]["command_timeouts"], 1, st)
+
+    def test_rig_state_carries_the_angles_the_status_frames_mean(self):
+        self.assertGreater(len(self.rig_states), 100)
+        m = self.rig_states[len(self.rig_states) // 2]
+        # 9216 rotor counts at 4096 counts/rev and 1:9: 9216 / 36864 turn = pi/2 rad.
+        self.assertAlmostEqual(m.encoder_angle_rad, math.pi / 2, places=12)
+        self.assertAlmostEqual(m.pinion_angle_rad, 0.5, places=9)
+        self.assertEqual(m.pacing, rig_state_t.PACING_REALTIME)
+        seqs = [s.sequence for s in self.rig_states]
+        self.assertEqual(seqs, sorted(seqs))
+
+    def test_status_reports_the_command_timeout(self):
+        gw = [s for s in self.statuses if s.node == "can-gateway"]
+        self.assertTrue(gw)
+        self.assertTrue(any(s.fault_codes & status_t.FAULT_COMMAND_TIMEOUT for s in gw))
+
+    def test_the_gateways_own_candump_log_matches_candumps(self):
+        mine = []
+        with open(self.gw_log) as f:
+            for line in f:
+                _, _, fr = line.split()
+                cid, data = fr.split("#")
+                if int(cid, 16) in (0x110, 0x120):
+                    mine.append(fr)
+        theirs = ["%03X#%s" % (cid, d.hex().upper()) for _, cid, d in self.frames
+                  if cid in (0x110, 0x120)]
+        self.assertEqual(mine, theirs)
+
+
+if __name__ == "__main__":
+    GATEWAY, DBC, OUT = sys.argv[1], sys.argv[2], sys.argv[3]
+    del sys.argv[1:4]
+    unittest.main(verbosity=2)
