@@ -17,3 +17,17 @@ if(COMMAND steerfeel_add_vcan_test)
     COMMAND "${STEERFEEL_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/transport_peer_test.py"
             $<TARGET_FILE:can_transport_peer> TIMEOUT 600)
 endif()
+
+# The gateway's core on a clock passed in (host).
+add_executable(can_gateway_core_test ${CMAKE_CURRENT_SOURCE_DIR}/gateway_core_test.cc)
+target_link_libraries(can_gateway_core_test PRIVATE steerfeel_can_gateway_lib GTest::gtest_main
+                      steerfeel_options)
+gtest_discover_tests(can_gateway_core_test TEST_PREFIX "can." DISCOVERY_TIMEOUT 60)
+
+# The virtual actuators (apps/virtual_actuators.cc) on a clock passed in (host).
+add_executable(can_virtual_actuators_test ${CMAKE_CURRENT_SOURCE_DIR}/virtual_actuators_test.cc)
+target_compile_definitions(can_virtual_actuators_test PRIVATE
+                           STEERFEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(can_virtual_actuators_test PRIVATE steerfeel_virtual_actuators
+                      GTest::gtest_main steerfeel_options)
+gtest_discover_tests(can_virtual_actuators_test TEST_PREFIX "can." DISCOVERY_TIMEOUT 60)
