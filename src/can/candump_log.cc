@@ -14,6 +14,7 @@ namespace steerfeel::can {
 namespace {
 
 const char kHex[] = "0123456789ABCDEF";
+constexpr int kCanFdFdf = 0x04;  // CANFD_FDF (linux/can.h since 5.14)
 
 void PutHex(std::string* s, std::uint32_t v, int digits) {
   for (int i = digits - 1; i >= 0; --i) s->push_back(kHex[(v >> (4 * i)) & 0xF]);
@@ -53,7 +54,9 @@ std::string FormatCandumpFrame(const CanFrame& f) {
   s.push_back('#');
   if (f.fd) {
     s.push_back('#');
-    s.push_back(kHex[(f.brs ? CANFD_BRS : 0) | (f.esi ? CANFD_ESI : 0)]);
+    // The flags nibble as candump prints it from the kernel's canfd_frame.flags: BRS, ESI and
+    // (Linux >= 5.14) CANFD_FDF, which the kernel sets on every FD frame.
+    s.push_back(kHex[(f.brs ? CANFD_BRS : 0) | (f.esi ? CANFD_ESI : 0) | kCanFdFdf]);
   } else if (f.rtr) {
     s.push_back('R');
     if (f.len > 0 && f.len <= CAN_MAX_DLEN) s.push_back(kHex[f.len]);

@@ -55,8 +55,8 @@ TEST(CandumpFormat, ExtendedFdRemoteAndErrorFrames) {
 TEST(CandumpFormat, CanonicalLinesWriteBackByteForByte) {
   for (const char* line : {"(1436509052.249713) vcan0 044#2A366C2BBA",
                            "(0000000001.000000) can0 12345678#112233",
-                           "(0000000001.500000) vcan0 123##1112233",
-                           "(0000000001.500000) vcan0 7FF##0",
+                           "(0000000001.500000) vcan0 123##5112233",
+                           "(0000000001.500000) vcan0 7FF##4",
                            "(0000000002.000000) vcan0 5A1#R",
                            "(0000000002.000000) vcan0 5A1#R3",
                            "(0000000003.000000) vcan0 20000040#0000000000000000",
@@ -64,6 +64,15 @@ TEST(CandumpFormat, CanonicalLinesWriteBackByteForByte) {
     const CandumpRecord r = Parse(line);
     EXPECT_EQ(FormatCandumpLine(r.time_s, r.iface, r.frame), line);
   }
+}
+
+TEST(CandumpFormat, FdFlagsWithoutFdfFromOlderKernelsReadTheSame) {
+  const CandumpRecord old = Parse("(0000000001.500000) vcan0 123##1112233");
+  EXPECT_TRUE(old.frame.fd);
+  EXPECT_TRUE(old.frame.brs);
+  EXPECT_FALSE(old.frame.esi);
+  // Written as candump on Linux >= 5.14 prints it (CANFD_FDF, 4, in the nibble).
+  EXPECT_EQ(FormatCandumpFrame(old.frame), "123##5112233");
 }
 
 TEST(CandumpFormat, TimeRoundsToTheMicrosecondAndCarries) {

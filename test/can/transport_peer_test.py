@@ -18,8 +18,9 @@ FRAMES = [
     "7FF#0011223344556677",
     "1ABCDEF0#0102030405060708",
     "5A1#R",
-    "321##1" + "".join("%02X" % (i * 3 % 256) for i in range(64)),
-    "042##0AA",
+    # FD: flags nibble 5 = BRS | FDF; candump on Linux >= 5.14 shows FDF on every FD frame
+    "321##5" + "".join("%02X" % (i * 3 % 256) for i in range(64)),
+    "042##4AA",
 ]
 
 

@@ -4,8 +4,10 @@
 //   (1436509052.249713) vcan0 123#DEADBEEF          classic, 11-bit id (3 hex digits)
 //   (1436509052.249713) vcan0 12345678#00FF          29-bit id (8 hex digits)
 //   (1436509052.249713) vcan0 123#R                  remote request (optional DLC digit: #R5)
-//   (1436509052.249713) vcan0 123##1DEADBEEF         CAN FD: '##', one flags nibble (1 BRS,
-//                                                    2 ESI), then the data
+//   (1436509052.249713) vcan0 123##5DEADBEEF         CAN FD: '##', one flags nibble (1 BRS,
+//                                                    2 ESI, 4 FDF: set by Linux >= 5.14 on
+//                                                    every FD frame, so always written; older
+//                                                    logs without it read the same), the data
 //   (1436509052.249713) vcan0 20000040#0000000000000000  error frame (CAN_ERR_FLAG in the id)
 // Data bytes as two upper-case hex digits each (the reader also takes lower case and candump's
 // optional '.' separators). The writer writes PATH.partial and renames it to PATH in Close()
