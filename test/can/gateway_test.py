@@ -36,11 +36,13 @@ GATEWAY, DBC, OUT = None, None, None
 IFACE = "vgw0"
 URL = "udpm://239.255.76.67:7667?ttl=0"
 
-# The gateway's documented safety defaults (docs/can-safety.md), used as the test's limits.
-MAX_TORQUE, MAX_RATE, CMD_TIMEOUT, RAMP_DOWN = 12.0, 1000.0, 0.010, 0.050
-# The test relaxes only the status timeouts (the VM's emulated CPU cannot promise a 1 ms Python
-# sender); the status-timeout rule itself is tested in can_safety_test.
-STATUS_TIMEOUT = 0.2
+# Clamp and slew: the gateway's documented defaults (docs/can-safety.md). The time limits are
+# set on the command line, 20x the defaults: the VM's emulated CPU (TCG, ~40x slower than this
+# host) cannot promise the 1 ms cadence of a real ECU from a Python sender, and the defaults'
+# timing is tested on a clock passed in (can_safety_test, can_gateway_core_test). What this
+# test checks is the real gateway on a real socket doing each rule, in the shape the rule gives.
+MAX_TORQUE, MAX_RATE = 12.0, 1000.0
+CMD_TIMEOUT, RAMP_DOWN, RAMP_UP, STATUS_TIMEOUT = 0.2, 0.5, 0.2, 0.2
 
 
 def crc8_sae_j1850(data):
@@ -99,18 +101,22 @@ class StatusSender(threading.Thread):
     def run(self):
         ffb = self.db.get_message_by_name("FFB_Status")
         rack = self.db.get_message_by_name("RACK_Status")
+        # The 16 frames of each (one per counter value), made once: encoding per frame would
+        # cost the emulated CPU more than the 1 ms between them.
+        ffb_frames = [protect(ffb, ffb.encode(
+            {"FFB_Status_CRC": 0, "FFB_Status_Counter": c, "FFB_Faults": 0,
+             "FFB_RotorPosition": self.counts, "FFB_Speed": 0.0, "FFB_TorqueEstimate": 0.0},
+            strict=True)) for c in range(16)]
+        rack_frames = [protect(rack, rack.encode(
+            {"RACK_Status_CRC": 0, "RACK_Status_Counter": c, "RACK_Faults": 0,
+             "RACK_PinionAngle": self.pinion, "RACK_PinionRate": 0.0, "RACK_Load": 0.0},
+            strict=True)) for c in range(16)]
         tx = CanSender(IFACE)
         k = 0
         while not self.stop.is_set():
-            sig = {"FFB_Status_CRC": 0, "FFB_Status_Counter": k % 16, "FFB_Faults": 0,
-                   "FFB_RotorPosition": self.counts, "FFB_Speed": 0.0,
-                   "FFB_TorqueEstimate": 0.0}
-            tx.send(ffb.frame_id, protect(ffb, ffb.encode(sig, strict=True)))
+            tx.send(ffb.frame_id, ffb_frames[k % 16])
             if k % 2 == 0:
-                sig = {"RACK_Status_CRC": 0, "RACK_Status_Counter": (k // 2) % 16,
-                       "RACK_Faults": 0, "RACK_PinionAngle": self.pinion,
-                       "RACK_PinionRate": 0.0, "RACK_Load": 0.0}
-                tx.send(rack.frame_id, protect(rack, rack.encode(sig, strict=True)))
+                tx.send(rack.frame_id, rack_frames[(k // 2) % 16])
             k += 1
             time.sleep(0.001)
         tx.close()
@@ -153,7 +159,9 @@ class GatewayOnVcan(unittest.TestCase):
         gw = subprocess.Popen([GATEWAY, "--iface", IFACE, "--lcm-url", URL, "--dbc", DBC,
                                "--candump-log", cls.gw_log, "--stats-json", cls.stats_path,
                                "--ffb-status-timeout-s", str(STATUS_TIMEOUT),
-                               "--rack-status-timeout-s", str(STATUS_TIMEOUT)],
+                               "--rack-status-timeout-s", str(STATUS_TIMEOUT),
+                               "--command-timeout-s", str(CMD_TIMEOUT),
+                               "--ramp-down-s", str(RAMP_DOWN), "--ramp-up-s", str(RAMP_UP)],
                               stderr=subprocess.PIPE, text=True)
         seq = [0]
 
@@ -170,7 +178,7 @@ class GatewayOnVcan(unittest.TestCase):
                 lc.publish("STEERFEEL_FEEDBACK_CMD", m.encode())
                 while lc.handle_timeout(0) > 0:
                     pass
-                time.sleep(0.001)
+                time.sleep(0.002)
 
         def listen(seconds):
             end = time.time() + seconds
@@ -180,17 +188,16 @@ class GatewayOnVcan(unittest.TestCase):
         try:
             listen(0.5)
             publish(3.0, 1.5)     # held: after the fade-in, 3 N m exactly
-            publish(20.0, 0.5)    # clamped to 12 N m
-            publish(-20.0, 0.5)   # -12 N m, slew-limited on the way
-            cls.last_cmd_wall = time.time()
-            listen(0.5)           # no command: ramp to 0, then disabled
+            publish(20.0, 0.6)    # clamped to 12 N m
+            publish(-20.0, 0.6)   # -12 N m, slew-limited on the way
+            listen(CMD_TIMEOUT + RAMP_DOWN + 0.5)  # no command: ramp to 0, then disabled
             tx = CanSender(IFACE)
             tx.send(0x7AB, b"\x01\x02")                # foreign
             tx.send(0x210, b"\x00" * 8)                # FFB_Status with a bad CRC (see below)
             tx.send(0x210, b"\x00")                    # FFB_Status of the wrong length
             tx.close()
             listen(0.3)
-            publish(3.0, 0.5)     # commands again: re-enabled, fading in
+            publish(3.0, 0.6)     # commands again: re-enabled, fading in
             gw.send_signal(signal.SIGTERM)
             cls.gw_err = gw.communicate(timeout=20)[1]
             cls.gw_rc = gw.returncode
@@ -265,9 +272,12 @@ class GatewayOnVcan(unittest.TestCase):
         i_zero = next(i for i in range(i_full, len(tq)) if tq[i][1] == 0.0)
         for a, b in zip(tq[i_full:i_zero], tq[i_full + 1:i_zero + 1]):
             self.assertLessEqual(abs(b[1]), abs(a[1]) + 1e-9)
-        # 12 N m to 0 within the documented ramp, + 5 ms: the last full frame may go out up to
-        # one 1 ms send slot before the trip, and the emulated CPU may delay a send by a few ms.
-        self.assertLessEqual(tq[i_zero][0] - tq[i_full][0], RAMP_DOWN + 0.005)
+        # 12 N m to 0 within the ramp (RAMP_DOWN for the full gain), + the largest gap between
+        # two frames there: the last full frame may go out up to one send before the trip.
+        gap = max(b[0] - a[0] for a, b in zip(tq[i_full:i_zero], tq[i_full + 1:i_zero + 1]))
+        self.assertLessEqual(tq[i_zero][0] - tq[i_full][0], RAMP_DOWN + gap)
+        # ... and not a step: at least half the ramp time passes (the ramp is linear in time).
+        self.assertGreaterEqual(tq[i_zero][0] - tq[i_full][0], RAMP_DOWN / 2)
         # ... and the FFb is disabled once it is 0, until commands come again.
         j = i_zero + 1
         while j < len(tq) and tq[j][2] == 1:
@@ -282,7 +292,9 @@ class GatewayOnVcan(unittest.TestCase):
         for t, v, en, mode in tq[-3:]:
             self.assertEqual((v, en, mode), (0.0, 0, 0), "frame at %.6f" % t)
         # Before SIGTERM it was commanding torque again (the re-enable after the timeout).
-        self.assertTrue(any(en == 1 and v > 0 for _, v, en, _ in tq[-300:]))
+        first_on = next(i for i, f in enumerate(tq) if f[2] == 1)
+        first_off = next(i for i in range(first_on, len(tq)) if tq[i][2] == 0)
+        self.assertTrue(any(en == 1 and v > 0 for _, v, en, _ in tq[first_off:]))
 
     def test_rejected_frames_are_counted(self):
         with open(self.stats_path) as f:

@@ -31,3 +31,14 @@ target_compile_definitions(can_virtual_actuators_test PRIVATE
 target_link_libraries(can_virtual_actuators_test PRIVATE steerfeel_virtual_actuators
                       GTest::gtest_main steerfeel_options)
 gtest_discover_tests(can_virtual_actuators_test TEST_PREFIX "can." DISCOVERY_TIMEOUT 60)
+
+if(COMMAND steerfeel_add_vcan_test)
+  # The gateway on vcan with LCM (udpm on the VM's loopback), cantools-made status frames,
+  # cansend's foreign/bad frames and candump's recording (left in test/can/gateway-out/).
+  steerfeel_add_vcan_test(NAME vcan.gateway
+    COMMAND "${STEERFEEL_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/gateway_test.py"
+            $<TARGET_FILE:steerfeel-can-gateway> "${STEERFEEL_CAN_DBC}"
+            "${CMAKE_CURRENT_BINARY_DIR}/gateway-out"
+    ENVIRONMENT "STEERFEEL_LCM_PYTHONPATH=${STEERFEEL_LCM_PYTHONPATH}"
+    TIMEOUT 600 LABELS "can;apps")
+endif()
