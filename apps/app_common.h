@@ -124,6 +124,16 @@ inline int RunProgram(const std::vector<std::string>& args, bool quiet_stdout, s
   return -1;
 }
 
+/// --time-scale S (S >= 1): the app runs S times slower than real time: its periods, timeouts
+/// and ramps are read on a clock that advances 1/S s per second. For machines too slow for the
+/// rig's 1 ms cadence (an emulated CPU: tools/vcan-vm); 1 (the default) with real actuators.
+inline void AddTimeScaleOption(CLI::App& cli, double* scale) {
+  cli.add_option("--time-scale", *scale,
+                 "run this many times slower than real time (>= 1; default 1: real time, the only "
+                 "choice with real actuators)")
+      ->check(CLI::Range(1.0, 1000.0));
+}
+
 class App {
  public:
   App(std::string program, std::string description)

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
                 "driver, answering the gateway's commands as the real actuators would.");
   std::string iface, scenario_file, candump_file;
   std::vector<std::string> overrides;
-  double start_timeout_s = 30.0, command_timeout_s = 0.010;
+  double start_timeout_s = 30.0, command_timeout_s = 0.010, time_scale = 1.0;
   CLI::App& cli = app.cli();
   cli.add_option("--iface", iface, "CAN interface, e.g. vcan0")->required();
   cli.add_option("--scenario", scenario_file, "scenario file (its rig and driver)")
@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   cli.add_option("--command-timeout-s", command_timeout_s,
                  "the actuators' own command timeout (default 0.010)")->check(CLI::PositiveNumber);
+  apps::AddTimeScaleOption(cli, &time_scale);
   cli.footer("Exit status: 0 the scenario ran to its end or SIGINT/SIGTERM, 1 CAN failed, no\n"
              "command came within --start-timeout-s or a file could not be written, 2 bad usage.");
   if (auto rc = app.Parse(argc, argv)) return *rc;
@@ -78,7 +79,7 @@ int main(int argc, char** argv) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
     const double dt = sc->dt_s;
-    apps::RealTimePacer pacer(dt);
+    apps::RealTimePacer pacer(dt * time_scale);
     std::fprintf(stderr, "steerfeel-can-actuators: %s on %s, waiting for an enabled torque "
                  "command\n", sc->name.c_str(), iface.c_str());
     const std::int64_t steps = static_cast<std::int64_t>(std::llround(sc->duration_s / dt));
@@ -99,7 +100,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "steerfeel-can-actuators: enabled after %.3f s: scenario clock "
                      "starts\n", wall);
       }
-      if (!started && wall > start_timeout_s) {
+      if (!started && wall * time_scale > start_timeout_s) {
         app.Error("no enabled FFB_TorqueCmd within " + std::to_string(start_timeout_s) + " s");
         rc = apps::kExitFailed;
         break;

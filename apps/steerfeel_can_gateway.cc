@@ -83,8 +83,8 @@ nlohmann::json RxJson(const can::SafetyRxCounters& r) {
 class GatewayNode {
  public:
   GatewayNode(::lcm::LCM& lcm, can::SocketCan& bus, can::GatewayCore& core,
-              can::CandumpLogWriter* log)
-      : lcm_(lcm), bus_(bus), core_(core), log_(log) {
+              can::CandumpLogWriter* log, double time_scale)
+      : lcm_(lcm), bus_(bus), core_(core), log_(log), scale_(time_scale) {
     subs_[0] = lcmio::Subscribe<GatewayNode, &GatewayNode::OnLcm>(
         lcm_, lcmio::kFeedbackCmdChannel, this);
     subs_[1] = lcmio::Subscribe<GatewayNode, &GatewayNode::OnLcm>(
@@ -94,10 +94,13 @@ class GatewayNode {
     for (auto* s : subs_) lcmio::Unsubscribe(lcm_, s);
   }
 
+  /// The gateway's clock: wall seconds / --time-scale.
+  double Clock() const { return apps::WallSeconds() / scale_; }
+
   // One turn of the loop: wait for LCM, CAN or the next send slot; handle what came.
   bool SpinOnce() {
-    const double now = apps::WallSeconds();
-    double wait = core_.NextDue_s() - now;
+    const double now = Clock();
+    double wait = (core_.NextDue_s() - now) * scale_;  // in wall seconds
     if (wait < 0.0) wait = 0.0;
     if (wait > 0.01) wait = 0.01;
     pollfd p[2] = {{lcm_.getFileno(), POLLIN, 0}, {bus_.fd(), POLLIN, 0}};
@@ -111,12 +114,12 @@ class GatewayNode {
     for (int i = 0; i < 64; ++i) {
       const can::SocketCan::Result rr = bus_.Receive(&f, 0.0);
       if (rr != can::SocketCan::Result::kOk) break;
-      const double t = apps::WallSeconds();
+      const double t = Clock();
       Log(f.time_s, f);
       if (core_.OnFrame(t, f)) PublishRigState(t);
     }
-    SendDue(apps::WallSeconds());
-    const double t = apps::WallSeconds();
+    SendDue(Clock());
+    const double t = Clock();
     if (t - last_status_s_ >= 0.1) PublishStatus(t);
     return true;
   }
@@ -201,7 +204,7 @@ class GatewayNode {
   }
 
   void OnLcm(const ::lcm::ReceiveBuffer* rb, const std::string& channel) {
-    const double now = apps::WallSeconds();
+    const double now = Clock();
     if (channel == lcmio::kFeedbackCmdChannel) {
       steerfeel::feedback_cmd_t m;
       if (lcmio::Decode(rb->data, rb->data_size, &m) != lcmio::DecodeResult::kOk) {
@@ -240,9 +243,10 @@ class GatewayNode {
   can::SocketCan& bus_;
   can::GatewayCore& core_;
   can::CandumpLogWriter* log_;
+  double scale_;
   lcm_subscription_t* subs_[2] = {nullptr, nullptr};
   std::string buf_;
-  double start_s_ = apps::WallSeconds();
+  double start_s_ = Clock();
   double last_status_s_ = -1e300;
   long long received_ = 0, decode_errors_ = 0, non_finite_ = 0, rig_states_ = 0;
   long long send_failures_ = 0;
@@ -275,7 +279,7 @@ int main(int argc, char** argv) {
                 "Bridges LCM and the rig's CAN bus: the feel node's commands to the FFb and rack\n"
                 "actuators through a safety stage, their status frames back as the rig state.");
   std::string iface, url, dbc_file, rig_file, candump_file, stats_file;
-  double duration_s = 0.0;
+  double duration_s = 0.0, time_scale = 1.0;
   can::GatewayParams gp;
   CLI::App& cli = app.cli();
   cli.add_option("--iface", iface, "CAN interface, e.g. can0 or vcan0")->required();
@@ -304,6 +308,7 @@ int main(int argc, char** argv) {
                  "no RACK_Status this long: fault, rack disabled (0.010)");
   cli.add_option("--duration-s", duration_s, "stop after this long (default: until a signal)")
       ->check(CLI::NonNegativeNumber);
+  apps::AddTimeScaleOption(cli, &time_scale);
   cli.footer("Exit status: 0 stopped by SIGINT/SIGTERM or --duration-s after the disabling\n"
              "frames went out, 1 LCM or CAN failed or a file could not be written, 2 bad usage.");
   if (auto rc = app.Parse(argc, argv)) return *rc;
@@ -346,15 +351,17 @@ int main(int argc, char** argv) {
     can::SocketCan bus(bo);
     std::unique_ptr<can::CandumpLogWriter> log;
     if (!candump_file.empty()) log = std::make_unique<can::CandumpLogWriter>(candump_file);
-    can::GatewayCore core(gp, apps::WallSeconds());
-    GatewayNode node(lcm, bus, core, log.get());
+    can::GatewayCore core(gp, apps::WallSeconds() / time_scale);
+    GatewayNode node(lcm, bus, core, log.get(), time_scale);
     struct sigaction sa {};
     sa.sa_handler = OnStop;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
-    std::fprintf(stderr, "steerfeel-can-gateway: %s <-> %s, torque limit %g N m\n", iface.c_str(),
-                 url.c_str(), gp.safety.max_torque_Nm);
+    std::fprintf(stderr, "steerfeel-can-gateway: %s <-> %s, torque limit %g N m%s\n",
+                 iface.c_str(), url.c_str(), gp.safety.max_torque_Nm,
+                 time_scale > 1.0 ? (", " + std::to_string(time_scale) + "x slower than real "
+                                     "time").c_str() : "");
     const double t0 = apps::WallSeconds();
     bool stopping = false;
     double stop_s = 0.0;
@@ -366,7 +373,7 @@ int main(int argc, char** argv) {
         core.Shutdown();
       }
       if (stopping && core.ShutdownComplete()) break;
-      if (stopping && now - stop_s > 1.0) {
+      if (stopping && now - stop_s > 1.0 * time_scale) {
         app.Error("the disabling frames could not be sent within 1 s (bus down?)");
         rc = apps::kExitFailed;
         break;
@@ -376,7 +383,7 @@ int main(int argc, char** argv) {
         core.Shutdown();
         const double until = apps::WallSeconds() + 0.1;
         while (!core.ShutdownComplete() && apps::WallSeconds() < until) {
-          node.SendDue(apps::WallSeconds());
+          node.SendDue(node.Clock());
           ::usleep(200);
         }
         rc = apps::kExitFailed;

@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
                 "command (the same controller code as steerfeel-sim).");
   std::string url, scenario_file, params_file, features, log_file;
   std::vector<std::string> overrides;
-  double steering_ratio = 1.0, period_s = 0.001, duration_s = 0.0;
+  double steering_ratio = 1.0, period_s = 0.001, duration_s = 0.0, time_scale = 1.0;
   lcmio::FeelNodeOptions opt;
   CLI::App& cli = app.cli();
   cli.add_option("--lcm-url", url, "LCM provider, e.g. tcpq://127.0.0.1:7700 or memq://")
@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
       ->type_name("FILE");
   cli.add_option("--duration-s", duration_s, "stop after this long (default: until a signal)")
       ->check(CLI::NonNegativeNumber);
+  apps::AddTimeScaleOption(cli, &time_scale);
   cli.footer("Exit status: 0 stopped by SIGINT/SIGTERM or --duration-s, 1 LCM failed or the log\n"
              "could not be written, 2 bad usage or a bad scenario/parameter file.");
   if (auto rc = app.Parse(argc, argv)) return *rc;
@@ -100,7 +101,9 @@ int main(int argc, char** argv) {
     std::unique_ptr<lcmio::EventLogWriter> log;
     if (!log_file.empty()) log = std::make_unique<lcmio::EventLogWriter>(log_file);
     lcmio::FeelNodeCore core(params, opt);
-    lcmio::FeelNode node(lcm, core, steerfeel::apps::WallSeconds, log.get());
+    // The watchdog's clock: wall seconds, stretched by --time-scale.
+    lcmio::FeelNode node(lcm, core, [time_scale] { return apps::WallSeconds() / time_scale; },
+                         log.get());
     struct sigaction sa {};
     sa.sa_handler = OnStop;
     sigemptyset(&sa.sa_mask);
