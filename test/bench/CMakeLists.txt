@@ -25,3 +25,10 @@ target_compile_definitions(bench_lcm_roundtrip PRIVATE
   STEERFEEL_FEEL_NODE="$<TARGET_FILE:steerfeel-feel-node>"
   STEERFEEL_PLANT_NODE="$<TARGET_FILE:steerfeel-plant-node>")
 add_dependencies(bench_lcm_roundtrip steerfeel_tcp_nodelay steerfeel-feel-node steerfeel-plant-node)
+
+# Not a Google Benchmark: the CAN gateway's command -> frame latency; needs a CAN interface, so
+# it runs through tools/vcan-vm (README "Performance", "CAN gateway").
+add_executable(bench_can_gateway can_gateway_bench.cc)
+target_link_libraries(bench_can_gateway PRIVATE steerfeel_lcm steerfeel_can steerfeel_can_codec
+                      CLI11::CLI11 steerfeel_options)
+add_dependencies(bench_can_gateway steerfeel-can-gateway)
