@@ -13,7 +13,7 @@ fail() {
   exit 1
 }
 
-"$vm" -- sh -c 'echo "to stdout: $0 $1"; echo "to stderr: in the vcan box" >&2; exit 3' \
+"$vm" --timeout 120 -- sh -c 'echo "to stdout: $0 $1"; echo "to stderr: in the vcan box" >&2; exit 3' \
   'two words' 'x"y' > "$out" 2> "$err"
 rc=$?
 [ "$rc" -eq 3 ] || fail "exit status $rc, expected 3"
