@@ -15,9 +15,9 @@ halt_vm() {
   poweroff -f
   reboot -f
 }
+# The host reads the reason from the console (lines starting "vcan-vm-init: ").
 fail() {
   echo "vcan-vm-init: $*"
-  [ -d "$C" ] && echo "$*" > "$C/init-error"
   halt_vm
 }
 
