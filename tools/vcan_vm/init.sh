@@ -35,13 +35,6 @@ mount -t tmpfs -o mode=1777 tmpfs $R/tmp || fail "cannot mount a tmpfs on /tmp"
 mkdir -p $C
 mount -t 9p -o $O,rw,cache=none ctl $C || fail "cannot mount the control share (9p tag ctl)"
 
-# Writable shares: one "TAG PATH" per line, parents before children.
-while read -r tag path; do
-  [ -n "$tag" ] || continue
-  mkdir -p "$R$path" || fail "cannot create the mount point $path"
-  mount -t 9p -o $O,rw,cache=mmap "$tag" "$R$path" || fail "cannot mount $path (9p tag $tag)"
-done < $C/shares
-
 mount -t proc proc $R/proc || fail "cannot mount /proc"
 mount -t sysfs sysfs $R/sys || fail "cannot mount /sys"
 mount -t devtmpfs devtmpfs $R/dev || fail "cannot mount /dev"
@@ -49,6 +42,14 @@ mkdir -p $R/dev/pts $R/dev/shm
 mount -t devpts -o gid=5,mode=620,ptmxmode=666 devpts $R/dev/pts
 mount -t tmpfs -o mode=1777 tmpfs $R/dev/shm
 mount -t tmpfs -o mode=755 tmpfs $R/run
+
+# Writable shares: one "TAG PATH" per line, parents before children (after the tmpfs mounts,
+# so a share below /tmp, /run or /dev/shm is not hidden by them).
+while read -r tag path; do
+  [ -n "$tag" ] || continue
+  mkdir -p "$R$path" || fail "cannot create the mount point $path"
+  mount -t 9p -o $O,rw,cache=mmap "$tag" "$R$path" || fail "cannot mount $path (9p tag $tag)"
+done < $C/shares
 hostname vcan-vm
 
 # lo (multicast on, 224.0.0.0/4 routed to it: LCM udpm with ttl=0 stays inside the VM) and vcan0,
