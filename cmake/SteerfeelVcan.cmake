@@ -13,8 +13,12 @@
 # LD_PRELOAD and *SAN_OPTIONS are passed anyway.
 include_guard(GLOBAL)
 
-set(STEERFEEL_VCAN_VM "${CMAKE_CURRENT_LIST_DIR}/../tools/vcan-vm")
-cmake_path(NORMAL_PATH STEERFEEL_VCAN_VM)
+# The harness script, for tests that call it themselves (e.g. vcan.exit_status). A cache
+# variable, so it is visible in every directory, not only where this file was first included.
+set(_steerfeel_vcan_vm "${CMAKE_CURRENT_LIST_DIR}/../tools/vcan-vm")
+cmake_path(NORMAL_PATH _steerfeel_vcan_vm)
+set(STEERFEEL_VCAN_VM "${_steerfeel_vcan_vm}" CACHE INTERNAL "tools/vcan-vm")
+unset(_steerfeel_vcan_vm)
 
 function(steerfeel_add_vcan_test)
   cmake_parse_arguments(PARSE_ARGV 0 ARG "" "NAME;TIMEOUT;WORKING_DIRECTORY"
@@ -49,7 +53,7 @@ function(steerfeel_add_vcan_test)
   endforeach()
 
   add_test(NAME ${ARG_NAME}
-           COMMAND "${STEERFEEL_VCAN_VM}" --timeout ${ARG_TIMEOUT} ${env_args} -- ${ARG_COMMAND}
+           COMMAND "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/../tools/vcan-vm" --timeout ${ARG_TIMEOUT} ${env_args} -- ${ARG_COMMAND}
            WORKING_DIRECTORY "${ARG_WORKING_DIRECTORY}")
   math(EXPR ctest_timeout "${ARG_TIMEOUT} + 120")
   set(labels vcan ${ARG_LABELS})
