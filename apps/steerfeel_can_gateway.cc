@@ -107,11 +107,16 @@ class GatewayNode {
     const int r = ::poll(p, bus_.fd() >= 0 ? 2 : 1, static_cast<int>(std::ceil(wait * 1e3)));
     if (r < 0 && errno != EINTR) return false;
     if (r > 0 && (p[0].revents & POLLIN)) {
-      if (lcm_.handle() != 0) return false;
+      // Every message waiting (a slow turn must not leave commands to age in the socket).
+      for (int i = 0; i < 1000; ++i) {
+        const int h = lcm_.handleTimeout(0);
+        if (h < 0) return false;
+        if (h == 0) break;
+      }
     }
     // Drain the bus (the socket is non-blocking; a zero timeout returns at once when empty).
     can::CanFrame f;
-    for (int i = 0; i < 64; ++i) {
+    for (int i = 0; i < 1000; ++i) {
       const can::SocketCan::Result rr = bus_.Receive(&f, 0.0);
       if (rr != can::SocketCan::Result::kOk) break;
       const double t = Clock();

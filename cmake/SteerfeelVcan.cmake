@@ -1,6 +1,6 @@
 # steerfeel_add_vcan_test(NAME <name> COMMAND <cmd> [args...] [TIMEOUT <s>]
 #                         [ENVIRONMENT <VAR=value>...] [LABELS <label>...]
-#                         [WORKING_DIRECTORY <dir>])
+#                         [WORKING_DIRECTORY <dir>] [SMP <n>])
 #
 # Registers a ctest test that runs <cmd> through tools/vcan-vm, i.e. with the SocketCAN interface
 # vcan0 up: directly when this kernel has vcan, else inside a qemu VM (docs/vcan-vm.md). The test
@@ -10,7 +10,8 @@
 # the one-time kernel download and initramfs build, so a hung command ends as vcan-vm's exit 124
 # with a message rather than as a ctest kill. ENVIRONMENT is set for the test and passed into the
 # VM (--env NAME for each entry); PATH, HOME, STEERFEEL_*, CTEST_*, GTEST_*, PYTHONPATH,
-# LD_PRELOAD and *SAN_OPTIONS are passed anyway.
+# LD_PRELOAD and *SAN_OPTIONS are passed anyway. SMP: the VM's CPUs (vcan-vm --smp; default 1):
+# 2 for tests of several processes at once (they share one emulated CPU otherwise).
 include_guard(GLOBAL)
 
 # The harness script, for tests that call it themselves (e.g. vcan.exit_status). A cache
@@ -21,7 +22,7 @@ set(STEERFEEL_VCAN_VM "${_steerfeel_vcan_vm}" CACHE INTERNAL "tools/vcan-vm")
 unset(_steerfeel_vcan_vm)
 
 function(steerfeel_add_vcan_test)
-  cmake_parse_arguments(PARSE_ARGV 0 ARG "" "NAME;TIMEOUT;WORKING_DIRECTORY"
+  cmake_parse_arguments(PARSE_ARGV 0 ARG "" "NAME;TIMEOUT;WORKING_DIRECTORY;SMP"
                         "COMMAND;ENVIRONMENT;LABELS")
   if(ARG_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "steerfeel_add_vcan_test: unknown arguments: ${ARG_UNPARSED_ARGUMENTS}")
@@ -52,8 +53,13 @@ function(steerfeel_add_vcan_test)
     list(APPEND env_args --env "${CMAKE_MATCH_1}")
   endforeach()
 
+  set(smp_args)
+  if(ARG_SMP)
+    set(smp_args --smp ${ARG_SMP})
+  endif()
   add_test(NAME ${ARG_NAME}
-           COMMAND "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/../tools/vcan-vm" --timeout ${ARG_TIMEOUT} ${env_args} -- ${ARG_COMMAND}
+           COMMAND "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/../tools/vcan-vm" --timeout ${ARG_TIMEOUT}
+                   ${smp_args} ${env_args} -- ${ARG_COMMAND}
            WORKING_DIRECTORY "${ARG_WORKING_DIRECTORY}")
   math(EXPR ctest_timeout "${ARG_TIMEOUT} + 120")
   set(labels vcan ${ARG_LABELS})

@@ -257,12 +257,15 @@ class GatewayOnVcan(unittest.TestCase):
         self.assertIn(3.0, [round(v, 3) for v in values])
         self.assertAlmostEqual(max(values), MAX_TORQUE, places=3)
         self.assertAlmostEqual(min(values), -MAX_TORQUE, places=3)
-        for (t0, v0, _, _), (t1, v1, _, _) in zip(tq, tq[1:]):
+        for (t0, v0, e0, _), (t1, v1, e1, _) in zip(tq, tq[1:]):
+            self.assertLessEqual(abs(v1), MAX_TORQUE + 1e-9)
+            if not e1:
+                self.assertEqual(v1, 0.0)  # a disabled FFb is sent 0 N m (shutdown: at once)
+                continue
             # Slew: at most the rate over the time between the gateway's sends (candump's receive
             # times; +1 ms for their jitter) and one DBC resolution step.
             self.assertLessEqual(abs(v1 - v0), MAX_RATE * (t1 - t0 + 0.001) + 0.001,
                                  "step %.3f -> %.3f at %.6f" % (v0, v1, t1))
-            self.assertLessEqual(abs(v1), MAX_TORQUE + 1e-9)
 
     def test_torque_ramps_to_zero_after_the_commands_stop_then_the_ffb_is_disabled(self):
         tq = self.torques()

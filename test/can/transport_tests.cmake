@@ -40,5 +40,5 @@ if(COMMAND steerfeel_add_vcan_test)
             $<TARGET_FILE:steerfeel-can-gateway> "${STEERFEEL_CAN_DBC}"
             "${CMAKE_CURRENT_BINARY_DIR}/gateway-out"
     ENVIRONMENT "STEERFEEL_LCM_PYTHONPATH=${STEERFEEL_LCM_PYTHONPATH}"
-    TIMEOUT 600 LABELS "can;apps")
+    TIMEOUT 600 SMP 2 LABELS "can;apps")
 endif()
