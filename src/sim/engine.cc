@@ -112,7 +112,7 @@ PlantSide::PlantSide(const Scenario& sc)
 }
 
 control::SensorFrame PlantSide::Sense(double t_s, std::uint64_t sequence) const {
-  const plant::RigOutput& rig = rig_.output();
+  const plant::RigOutput& rig = this->rig();
   control::SensorFrame f;
   f.time_s = t_s;
   f.sequence = sequence;
@@ -181,6 +181,38 @@ void PlantSide::Step(const control::ActuatorCommand& cmd, double t, double dt) {
     Note("%s = %g: non-finite state", bad.name, bad.value);
   }
   h |= Implausible(r, v, speed, std::hypot(v.x_m - x0, v.y_m - y0) / dt);
+  health_ = h;
+}
+
+void PlantSide::SetRigSample(const RigSample& s, double t_s) {
+  plant::RigOutput& r = external_rig_;
+  r.wheel_angle_rad = r.encoder_angle_rad = s.encoder_angle_rad;
+  r.wheel_rate_rads = r.encoder_rate_rads = s.encoder_rate_rads;
+  r.estimated_torque_Nm = s.estimated_torque_Nm;
+  r.pinion_angle_rad = s.pinion_angle_rad;
+  r.pinion_rate_rads = s.pinion_rate_rads;
+  if (!have_sample_) {
+    // The car starts straight ahead with its wheels where the rig's rack is.
+    vehicle_->Reset(s.pinion_angle_rad / vehicle_->steering_gear_ratio(), sc_.speed_mps(t_s));
+    have_sample_ = true;
+  }
+}
+
+void PlantSide::StepVehicleOnly(double t, double dt) {
+  const plant::VehicleOutput& veh = vehicle_->output();
+  plant::VehicleInput vin;
+  vin.pinion_angle_rad = external_rig_.pinion_angle_rad;
+  vin.speed_mps = sc_.speed_mps(t);
+  const double x0 = veh.x_m, y0 = veh.y_m;  // veh is the vehicle's output: read before Step
+  const plant::VehicleOutput& v = vehicle_->Step(vin, dt);
+  std::uint32_t h = 0;
+  if (v.status & plant::kVehicleNonFiniteInput) h |= kHealthVehicleInputFault;
+  if (v.status & plant::kVehicleSubstepLimit) h |= kHealthVehicleSubstepLimit;
+  if (const NamedState bad = FirstNonFinite(external_rig_, v); bad.name) {
+    h |= kHealthPlantNonFinite;
+    Note("%s = %g: non-finite state", bad.name, bad.value);
+  }
+  h |= Implausible(external_rig_, v, vin.speed_mps, std::hypot(v.x_m - x0, v.y_m - y0) / dt);
   health_ = h;
 }
 
@@ -265,6 +297,20 @@ Simulation::Simulation(const Scenario& scenario, const Options& options)
     link_ = own_link_.get();
   }
   pacer_ = options.pacer ? options.pacer : &fast_pacer_;
+  rig_source_ = options.external_rig ? options.external_rig : link_->external_rig();
+  if (rig_source_) {
+    if (delay_periods_ != 0) {
+      throw std::invalid_argument("link.delay_s = " + std::to_string(sc_.link_delay_s) +
+                                  ": with an external rig the delay is the bus's own; leave it 0");
+    }
+    for (const double x : {rig_source_->timeout_s(), rig_source_->timeout_at_start_s()}) {
+      if (!(x > 0.0) || !std::isfinite(x)) {
+        throw std::invalid_argument("external rig: timeout = " + std::to_string(x) +
+                                    " s: must be finite and > 0");
+      }
+    }
+    plant_.UseExternalRig();
+  }
   held_ = plant_.InitialCommand();
   if (record_in_memory_) rec_.Reserve(static_cast<std::size_t>(rows_total()));
 }
@@ -279,6 +325,7 @@ void Simulation::ControllerTick(double t) {
   const std::int64_t j = step_ / ticks_per_period_;
   std::uint32_t h = 0;
   if (pacer_->WaitForTick(j)) h |= kHealthPacerOverrun;
+  if (rig_source_) h |= TakeRigSample(t);
 
   // Plant side: sample and send.
   link_->SendFrame(plant_.Sense(t, ++frames_sent_));
@@ -294,6 +341,11 @@ void Simulation::ControllerTick(double t) {
     } else if (frame_seen_) {
       h |= kHealthLinkMissing;
     }
+  }
+
+  if (rig_source_) {
+    tick_health_ = h | TakeCommandExternal(t);
+    return;
   }
 
   // Plant side: take the command that arrives now; hold the last one otherwise.
@@ -323,12 +375,64 @@ void Simulation::ControllerTick(double t) {
   tick_health_ = h;
 }
 
+double Simulation::RigTimeout(double t) const {
+  const double at_start = rig_source_->timeout_at_start_s();
+  return t < at_start ? at_start : rig_source_->timeout_s();
+}
+
+std::uint32_t Simulation::TakeRigSample(double t) {
+  std::uint32_t h = 0;
+  if (const auto s = rig_source_->TakeSample()) {
+    const bool finite = std::isfinite(s->time_s) && std::isfinite(s->encoder_angle_rad) &&
+                        std::isfinite(s->encoder_rate_rads) &&
+                        std::isfinite(s->estimated_torque_Nm) &&
+                        std::isfinite(s->pinion_angle_rad) && std::isfinite(s->pinion_rate_rads);
+    if (finite) {
+      plant_.SetRigSample(*s, t);
+      last_sample_step_ = step_;
+      h |= s->health;  // the rig side's own faults are the run's
+    } else {
+      h |= kHealthRigInputFault;  // never applied: the vehicle keeps the last pinion angle
+    }
+  }
+  // Before the first sample the gap counts from the start of the run.
+  if (static_cast<double>(step_ - last_sample_step_) * sc_.dt_s > RigTimeout(t)) {
+    h |= kHealthLinkMissing;
+  }
+  return h;
+}
+
+std::uint32_t Simulation::TakeCommandExternal(double t) {
+  std::uint32_t h = 0;
+  if (const auto cmd = link_->ReceiveCommand()) {
+    if (command_seen_ && cmd->sequence <= last_command_sequence_) h |= kHealthLinkStale;
+    command_seen_ = true;
+    last_command_step_ = step_;
+    last_command_sequence_ = std::max(last_command_sequence_, cmd->sequence);
+    if (link_->remote_controller()) h |= CommandHealthBits(cmd->status);
+    if (std::isfinite(cmd->torque_ref_Nm) && std::isfinite(cmd->pinion_reference_rad)) {
+      held_ = *cmd;  // what the rig was told: the run's tau_ref and pinion reference
+    } else {
+      h |= kHealthCommandInvalid;
+    }
+  } else if (command_seen_ &&
+             static_cast<double>(step_ - last_command_step_) * sc_.dt_s > RigTimeout(t)) {
+    h |= kHealthLinkMissing;
+  }
+  if (!command_seen_) h |= kHealthLinkStartup;
+  return h;
+}
+
 void Simulation::Step() {
   if (Done()) return;
   const double dt = sc_.dt_s;
   const double t = step_ * dt;
   if (step_ % ticks_per_period_ == 0) ControllerTick(t);
-  plant_.Step(held_, t, dt);
+  if (rig_source_) {
+    plant_.StepVehicleOnly(t, dt);
+  } else {
+    plant_.Step(held_, t, dt);
+  }
   const std::uint32_t word = health_.Tick(tick_health_ | plant_.health());
   ++step_;
   if (step_ % sc_.record_every == 0 || step_ == 1) Record(t, word);

@@ -18,6 +18,15 @@
 //      record goes to each sink.
 // Outputs one tick old: the rack load the rig reads (vehicle of tick k-1), and everything the
 // controller and the driver read (sampled at the start of the tick).
+//
+// External rig (Options::external_rig or Link::external_rig(); HIL, external_rig.h): in step 1
+// the newest rig sample is taken before the frame is formed (the frame's rig fields are that
+// sample's); in step 2 neither the driver nor the rig runs, and the vehicle steps with the
+// sample's pinion angle (held between samples; the first sample also resets the vehicle to its
+// road-wheel angle). The vehicle's rack load is recorded, not applied. No new sample for longer
+// than the rig's timeout, or no command for as long after the first, is kHealthLinkMissing;
+// the sample's health word is ORed into the tick's. The link's sequence checks of a command
+// against the frames sent (late) do not apply: a remote controller answers the rig's samples.
 
 #include <cstddef>
 #include <cstdint>
@@ -32,6 +41,7 @@
 #include "steerfeel/plant/driver.h"
 #include "steerfeel/plant/rig.h"
 #include "steerfeel/plant/vehicle_model.h"
+#include "steerfeel/sim/external_rig.h"
 #include "steerfeel/sim/health.h"
 #include "steerfeel/sim/link.h"
 #include "steerfeel/sim/pacer.h"
@@ -60,13 +70,23 @@ class PlantSide {
   control::ActuatorCommand InitialCommand() const;
   /// One plant step of dt_s from t_s with the held command.
   void Step(const control::ActuatorCommand& cmd, double t_s, double dt_s);
+
+  /// External rig (external_rig.h): from now on rig() is the newest sample, not the model.
+  void UseExternalRig() { external_ = true; }
+  bool external_rig() const { return external_; }
+  /// Takes a sample of the external rig as the rig's state (encoder angle and rate as the
+  /// wheel's; nothing else of the rig is measured: 0). The first also resets the vehicle to
+  /// the sample's road-wheel angle at the speed of t_s. The sample must be finite.
+  void SetRigSample(const RigSample& s, double t_s);
+  /// One vehicle step of dt_s from t_s with the rig sample's pinion angle (no driver, no rig).
+  void StepVehicleOnly(double t_s, double dt_s);
   /// Health bits of the last step (rig, vehicle, non-finite state).
   std::uint32_t health() const { return health_; }
   /// What raised the first plant_non_finite or plant_implausible fault ("rig.wheel_rate_rads
   /// = inf", "vehicle: ground speed ..."), or "" if none has.
   const char* fault_detail() const { return fault_detail_.data(); }
 
-  const plant::RigOutput& rig() const { return rig_.output(); }
+  const plant::RigOutput& rig() const { return external_ ? external_rig_ : rig_.output(); }
   const plant::VehicleOutput& vehicle() const { return vehicle_->output(); }
   const plant::DriverOutput& driver() const { return driver_out_; }
   const plant::VehicleModel& vehicle_model() const { return *vehicle_; }
@@ -78,6 +98,9 @@ class PlantSide {
   plant::Driver driver_;
   plant::DriverOutput driver_out_;
   std::uint32_t health_ = 0;
+  bool external_ = false;
+  bool have_sample_ = false;
+  plant::RigOutput external_rig_;  // the newest external sample, as the rig's output
   std::uint32_t Implausible(const plant::RigOutput& r, const plant::VehicleOutput& v,
                            double commanded_mps, double ground_speed_mps);
   // Writes the first fault's detail (printf format); later calls keep it.
@@ -95,10 +118,14 @@ class Simulation {
     Link* link = nullptr;
     /// Paces controller ticks; nullptr: as fast as possible.
     Pacer* pacer = nullptr;
+    /// The rig is outside (HIL): only the vehicle runs (external_rig.h; not owned). nullptr:
+    /// the link's external_rig(), and if that is nullptr too the simulated rig.
+    ExternalRig* external_rig = nullptr;
   };
 
   /// @throws std::invalid_argument if a model rejects its parameters or the scenario's rates
-  /// do not fit (controller period a multiple of dt, delay a multiple of the period).
+  /// do not fit (controller period a multiple of dt, delay a multiple of the period), or, with
+  /// an external rig, if the link has a delay or the rig's timeouts are not positive.
   explicit Simulation(const Scenario& scenario) : Simulation(scenario, Options{}) {}
   Simulation(const Scenario& scenario, const Options& options);
   // The plant side refers to the simulation's own copy of the scenario.
@@ -132,9 +159,16 @@ class Simulation {
   /// Controller period in plant ticks (M) and the link's delay in controller periods (N).
   int ticks_per_controller_period() const { return ticks_per_period_; }
   int link_delay_periods() const { return delay_periods_; }
+  /// The rig is outside: the vehicle runs alone (external_rig.h).
+  bool external_rig() const { return rig_source_ != nullptr; }
 
  private:
   void ControllerTick(double t);
+  // External rig: takes the newest sample (health bits of the tick), and the command part of
+  // the controller tick.
+  std::uint32_t TakeRigSample(double t);
+  std::uint32_t TakeCommandExternal(double t);
+  double RigTimeout(double t) const;
   void Record(double t, std::uint32_t health_word);
 
   Scenario sc_;
@@ -156,6 +190,9 @@ class Simulation {
   bool frame_seen_ = false, command_seen_ = false;
   int ticks_without_command_ = 0;
   std::uint32_t tick_health_ = 0;  // controller-tick bits, held until the next controller tick
+  ExternalRig* rig_source_ = nullptr;
+  std::int64_t last_sample_step_ = 0;   // external rig: tick of the newest sample (0: start)
+  std::int64_t last_command_step_ = 0;  // external rig: tick of the newest command
   HealthMonitor health_;
   std::int64_t step_ = 0;
   std::int64_t steps_total_ = 0;

@@ -16,6 +16,7 @@
 
 #include "steerfeel/control/frames.h"
 #include "steerfeel/feel/feel_model.h"
+#include "steerfeel/sim/external_rig.h"
 
 namespace steerfeel::sim {
 
@@ -44,6 +45,9 @@ class Link {
   virtual std::string error() const { return {}; }
   /// The link's own figures for summary.json (counters, latency), name -> value.
   virtual std::vector<std::pair<std::string, double>> Stats() const { return {}; }
+  /// A link that also carries the rig's samples (HIL: the rig is outside, external_rig.h)
+  /// returns them here; the loop then runs the vehicle alone. nullptr: the rig is simulated.
+  virtual ExternalRig* external_rig() { return nullptr; }
 
  private:
   feel::FeelOutput no_feel_output_;
