@@ -375,9 +375,11 @@ void Simulation::ControllerTick(double t) {
   tick_health_ = h;
 }
 
-double Simulation::RigTimeout(double t) const {
-  const double at_start = rig_source_->timeout_at_start_s();
-  return t < at_start ? at_start : rig_source_->timeout_s();
+bool Simulation::RigGapMissing(double t, std::int64_t since_step) const {
+  // The run's first timeout_at_start_s is a grace period (the bus may still settle); after it
+  // a gap longer than timeout_s is missing. Before the first sample the gap counts from 0.
+  return t > rig_source_->timeout_at_start_s() &&
+         static_cast<double>(step_ - since_step) * sc_.dt_s > rig_source_->timeout_s();
 }
 
 std::uint32_t Simulation::TakeRigSample(double t) {
@@ -395,10 +397,7 @@ std::uint32_t Simulation::TakeRigSample(double t) {
       h |= kHealthRigInputFault;  // never applied: the vehicle keeps the last pinion angle
     }
   }
-  // Before the first sample the gap counts from the start of the run.
-  if (static_cast<double>(step_ - last_sample_step_) * sc_.dt_s > RigTimeout(t)) {
-    h |= kHealthLinkMissing;
-  }
+  if (RigGapMissing(t, last_sample_step_)) h |= kHealthLinkMissing;
   return h;
 }
 
@@ -415,8 +414,7 @@ std::uint32_t Simulation::TakeCommandExternal(double t) {
     } else {
       h |= kHealthCommandInvalid;
     }
-  } else if (command_seen_ &&
-             static_cast<double>(step_ - last_command_step_) * sc_.dt_s > RigTimeout(t)) {
+  } else if (command_seen_ && RigGapMissing(t, last_command_step_)) {
     h |= kHealthLinkMissing;
   }
   if (!command_seen_) h |= kHealthLinkStartup;

@@ -168,7 +168,8 @@ class Simulation {
   // the controller tick.
   std::uint32_t TakeRigSample(double t);
   std::uint32_t TakeCommandExternal(double t);
-  double RigTimeout(double t) const;
+  // A gap in the rig's samples or commands since tick `since_step` is missing at time t.
+  bool RigGapMissing(double t, std::int64_t since_step) const;
   void Record(double t, std::uint32_t health_word);
 
   Scenario sc_;

@@ -32,9 +32,9 @@ class ExternalRig {
   /// The newest sample that arrived since the last call, or nothing if none did. Called once
   /// per controller tick, before the tick's frame is sent.
   virtual std::optional<RigSample> TakeSample() = 0;
-  /// No new sample for longer than this is kHealthLinkMissing (the vehicle keeps the last
-  /// pinion angle) [s]; timeout_at_start_s() instead while the run's time is below it (the
-  /// first samples may come in bursts while the bus settles).
+  /// No new sample (or command) for longer than timeout_s() is kHealthLinkMissing (the vehicle
+  /// keeps the last pinion angle) [s], once the run's time is beyond timeout_at_start_s(): the
+  /// start is a grace period (the first samples may come in bursts while the bus settles).
   virtual double timeout_s() const { return 0.05; }
   virtual double timeout_at_start_s() const { return 0.5; }
 };
