@@ -1,7 +1,7 @@
 """steerfeel-plant-node --vehicle-only (HIL) against a Python stand-in for the CAN gateway and
 the feel node, over LCM's TCP hub (tcpq://127.0.0.1:PORT with the TCP_NODELAY shim; never UDP).
 
-    vehicle_only_test.py PLANT_NODE SRC
+    vehicle_only_test.py PLANT_NODE FEEL_NODE SRC
 
 - steady rig: the stand-in publishes STEERFEEL_RIG_STATE at ~1 kHz with a fixed pinion angle
   (and a FEEDBACK_CMD answering each); the plant node's STEERFEEL_VEHICLE_STATE has the road-wheel
@@ -9,6 +9,9 @@ the feel node, over LCM's TCP hub (tcpq://127.0.0.1:PORT with the TCP_NODELAY sh
   angle and speed, worked out here from config/vehicle/volvo_v60.yaml; run.csv's rig columns
   are the rig's, tau_ref the command's; bad rig states are counted and never applied;
 - the stand-in stops: the run records link_missing, the vehicle keeps the last angle;
+- the HIL chain without the gateway: the stand-in publishes rig states only and the real
+  steerfeel-feel-node answers them with the plant node's vehicle states: its commands are not
+  the watchdog's (the vehicle state is fresh) and are the run's tau_ref;
 - no rig at all, and the combinations that make no sense, are refused with clear errors.
 """
 import csv
@@ -27,12 +30,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from lcm_hub import LcmHub  # noqa: E402
 
-PLANT, SRC = sys.argv[1], os.path.abspath(sys.argv[2])
+PLANT, FEEL, SRC = sys.argv[1], sys.argv[2], os.path.abspath(sys.argv[3])
 CORE_JAR = os.environ.get("STEERFEEL_LCM_CORE_JAR", "/usr/share/java/lcm.jar")
 if os.environ.get("STEERFEEL_LCM_PYTHONPATH"):
     sys.path.insert(0, os.environ["STEERFEEL_LCM_PYTHONPATH"])
 import lcm  # noqa: E402
-from steerfeel import feedback_cmd_t, rig_state_t, vehicle_state_t  # noqa: E402
+from steerfeel import feedback_cmd_t, feel_debug_t, rig_state_t, vehicle_state_t  # noqa: E402
 
 VEHICLE_YAML = os.path.join(SRC, "config", "vehicle", "volvo_v60.yaml")
 LINK_MISSING = 1 << 14  # include/steerfeel/sim/health.h kHealthLinkMissing (docs/architecture.md)
@@ -110,9 +113,9 @@ class StandIn:
     ~1 kHz (time-based, catching up after a late wake-up) with a fixed pinion angle, each
     answered by a FEEDBACK_CMD. `bad` messages are published once, a quarter into the run."""
 
-    def __init__(self, url, run_s, bad=()):
+    def __init__(self, url, run_s, bad=(), answer=True):
         self.lc = lcm.LCM(url)
-        self.run_s, self.bad = run_s, list(bad)
+        self.run_s, self.bad, self.answer = run_s, list(bad), answer
         self.first_s = self.last_s = None
         self.sent = 0
         self.thread = threading.Thread(target=self._loop, daemon=True)
@@ -138,12 +141,14 @@ class StandIn:
                 r.pinion_angle_rad, r.pinion_rate_rads = PINION_RAD, 0.0
                 r.health, r.pacing = 0, rig_state_t.PACING_REALTIME
                 self.lc.publish("STEERFEEL_RIG_STATE", r.encode())
+                self.sent += 1
+                if not self.answer:
+                    continue
                 c = feedback_cmd_t()
                 c.time_s, c.sequence = r.time_s, seq
                 c.torque_ref_Nm, c.pinion_reference_rad = TAU_REF_NM, PINION_RAD
                 c.answers_sequence, c.answers_time_s = seq, r.time_s
                 self.lc.publish("STEERFEEL_FEEDBACK_CMD", c.encode())
-                self.sent += 1
                 if self.bad and now - t0 > self.run_s / 4:
                     for b in self.bad:
                         self.lc.publish("STEERFEEL_RIG_STATE", b)
@@ -156,11 +161,15 @@ class StandIn:
 
 
 class VehicleListener:
-    def __init__(self, url):
+    """VEHICLE_STATE (and, if asked, the feel node's FEEDBACK_CMD) as they arrive."""
+
+    def __init__(self, url, commands=False):
         self.lc = lcm.LCM(url)
-        self.states = []
+        self.states, self.commands = [], []
         self.lock = threading.Lock()
         self.lc.subscribe("STEERFEEL_VEHICLE_STATE", self._on)
+        if commands:
+            self.lc.subscribe("STEERFEEL_FEEDBACK_CMD", self._on_command)
         self.running = True
         self.thread = threading.Thread(target=self._loop, daemon=True)
         self.thread.start()
@@ -168,6 +177,10 @@ class VehicleListener:
     def _on(self, _channel, data):
         with self.lock:
             self.states.append((time.monotonic(), vehicle_state_t.decode(data)))
+
+    def _on_command(self, _channel, data):
+        with self.lock:
+            self.commands.append(feedback_cmd_t.decode(data))
 
     def _loop(self):
         while self.running:
@@ -309,6 +322,44 @@ class VehicleOnly(unittest.TestCase):
         self.assertEqual(states[-1][1].sequence, 3000)
         for _, m in states[1:]:
             self.assertAlmostEqual(m.road_wheel_angle_rad, delta, delta=1e-12)
+
+    def test_the_feel_node_answers_the_rig_with_the_vehicle_state_and_that_is_the_runs_tau_ref(self):
+        duration = 3.0
+        with tempfile.TemporaryDirectory() as tmp:
+            sc = write_scenario(tmp, duration)
+            listen = VehicleListener(self.hub.url, commands=True)
+            feel = subprocess.Popen([FEEL, "--lcm-url", self.hub.url, "--scenario", sc],
+                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            plant = self.run_plant(tmp, sc)
+            time.sleep(1.5)  # every subscription reaches the hub (two loaded cores: ample)
+            stand_in = StandIn(self.hub.url, duration + 1.0, answer=False).start()
+            out, err = plant.communicate(timeout=120)
+            stand_in.join()
+            feel.send_signal(15)
+            _, feel_err = feel.communicate(timeout=30)
+            listen.close()
+            self.assertEqual(feel.returncode, 0, feel_err)
+            self.assertIn(plant.returncode, (0, 1), out + err)
+            rows = read_csv(os.path.join(tmp, "out", "hil_steady", "run.csv"))
+            with open(os.path.join(tmp, "out", "hil_steady", "summary.json")) as f:
+                summary = json.load(f)
+        cmds = listen.commands
+        # Once the vehicle states flow (the plant starts with the first rig state) and the
+        # fade-in (0.2 s) is over, the feel node answers every rig state as data is fresh -
+        # until the plant's run ends (at 3 s of the rig's time; the stand-in goes on for 1 s).
+        late = [c for c in cmds if 1.0 < c.answers_time_s < duration - 0.2]
+        self.assertGreater(len(late), 1000)
+        flagged = [c.answers_sequence for c in late
+                   if c.status & (feedback_cmd_t.STATUS_WATCHDOG | feedback_cmd_t.STATUS_RECOVERING)]
+        self.assertEqual(flagged, [])
+        # tau_ref of the run is the feel node's: each row's value was commanded; a + angle is
+        # resisted with a + torque (DESIGN.md: the sign of tau_ref).
+        commanded = {c.torque_ref_Nm for c in cmds}
+        for row in rows[1500:]:
+            self.assertIn(row["ref_torque_Nm"], commanded)
+            self.assertGreater(row["ref_torque_Nm"], 0.0)
+            self.assertNotEqual(row["feel_base_torque_Nm"], 0.0)  # from FEEL_DEBUG
+        self.assertGreater(summary["link"]["commands"], 0.9 * duration / 0.001)
 
     def test_no_rig_fails_naming_the_wait(self):
         with tempfile.TemporaryDirectory() as tmp:
