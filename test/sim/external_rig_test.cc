@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -109,6 +110,38 @@ TEST(ExternalRig, ThePinionRampDrivesTheVehicleAsTheModelSteppedDirectly) {
   EXPECT_NEAR(rec.at(last, kYawRate), 0.092421, 0.005 * 0.092421);
   EXPECT_NEAR(rec.at(last, kLatAccel), 1.5404, 0.005 * 1.5404);
   EXPECT_DOUBLE_EQ(rec.at(last, kRoadWheelAngle), 0.3 / 15.0);
+}
+
+TEST(ExternalRig, TheFullVehicleOnOdeRunsAloneAsItsModelSteppedDirectly) {
+  // Whatever model the scenario names: here the full vehicle (config/vehicle/v60_ode.yaml).
+  const Scenario sc = LoadScenario(steerfeel::testing::WriteTestFile(
+      "ode.yaml",
+      "duration_s: 1.5\n"
+      "vehicle: {model: ode_full, params: " STEERFEEL_SOURCE_DIR "/config/vehicle/v60_ode.yaml,"
+      " speed_kmh: 60}\n"
+      "rig: {params: " STEERFEEL_SOURCE_DIR "/config/rig/thesis_rig.yaml}\n"
+      "feel: {params: " STEERFEEL_SOURCE_DIR "/config/feel/thesis.yaml}\n"));
+  FakeRig rig([](std::int64_t k) { return Sample(k, RampPinion(k)); });
+  Simulation::Options opt;
+  opt.external_rig = &rig;
+  Simulation sim(sc, opt);
+  std::unique_ptr<plant::VehicleModel> ref = MakeVehicle(sc);
+  ASSERT_EQ(ref->model_name(), "ode_full");
+  ref->Reset(RampPinion(0) / ref->steering_gear_ratio(), sc.speed_mps(0.0));
+  for (std::int64_t k = 0; !sim.Done(); ++k) {
+    sim.Step();
+    plant::VehicleInput in;
+    in.pinion_angle_rad = RampPinion(k);
+    in.speed_mps = sc.speed_mps(0.001 * static_cast<double>(k));
+    const plant::VehicleOutput& v = ref->Step(in, sc.dt_s);
+    const auto row = static_cast<std::size_t>(k);
+    ASSERT_EQ(sim.recording().at(row, kYawRate), v.yaw_rate_rads) << "tick " << k;
+    ASSERT_EQ(sim.recording().at(row, kLatAccel), v.lat_accel_mps2) << "tick " << k;
+  }
+  EXPECT_FALSE(sim.health().faulted()) << sim.health().first_fault_bits();
+  // A left (+) steer turns the car left: + yaw rate, + lateral acceleration (ISO 8855).
+  EXPECT_GT(sim.recording().at(1499, kYawRate), 0.0);
+  EXPECT_GT(sim.recording().at(1499, kLatAccel), 0.0);
 }
 
 TEST(ExternalRig, TheFirstSampleSetsTheCarsStartingAngle) {
