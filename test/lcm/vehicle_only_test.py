@@ -236,7 +236,11 @@ class VehicleOnly(unittest.TestCase):
         with tempfile.TemporaryDirectory() as tmp:
             sc = write_scenario(tmp, duration, expect)
             listen = VehicleListener(self.hub.url)
-            plant = self.run_plant(tmp, sc)
+            # The physics is this test's subject, the timeout the next one's (and exactly
+            # sim.ExternalRig's): 0.2 s keeps a stall of Python's thread or of the plant on two
+            # loaded cores (the pacer then catches up in ticks without new rig states) from
+            # raising link_missing here.
+            plant = self.run_plant(tmp, sc, "--rig-timeout-s", "0.2")
             time.sleep(1.0)  # the plant's and the listener's subscriptions reach the hub
             stand_in = StandIn(self.hub.url, duration + 1.0, bad=bad_rig_states()).start()
             out, err = plant.communicate(timeout=120)
@@ -296,10 +300,11 @@ class VehicleOnly(unittest.TestCase):
         v = SPEED_KMH / 3.6
         delta, _, _ = steady_state(PINION_RAD, v)
         stop_after_s = 1.5
+        timeout_s = 0.1  # a stall of 0.05 s on two loaded cores is not rare; 0.1 s is
         with tempfile.TemporaryDirectory() as tmp:
             sc = write_scenario(tmp, 3.0)
             listen = VehicleListener(self.hub.url)
-            plant = self.run_plant(tmp, sc)
+            plant = self.run_plant(tmp, sc, "--rig-timeout-s", str(timeout_s))
             time.sleep(1.0)
             stand_in = StandIn(self.hub.url, stop_after_s).start()
             out, err = plant.communicate(timeout=120)
@@ -315,9 +320,11 @@ class VehicleOnly(unittest.TestCase):
         first = next(row["time_s"] for row in rows if int(row["health"]) & LINK_MISSING)
         # The run's clock starts at the first rig state, the stand-in's at its first publish:
         # the same instant but for the hub's forwarding (< 10 ms here). The rig stops at 1.5 s;
-        # missing after 0.05 s more; slack 0.25 s for two loaded cores (Python's sleep, the hub).
+        # missing after timeout_s more; slack 0.25 s for two loaded cores (Python's sleep, the
+        # hub).
         self.assertGreater(first, stop_after_s - 0.25)
-        self.assertLess(first, stop_after_s + 0.05 + 0.25)
+        self.assertLess(first, stop_after_s + timeout_s + 0.25)
+        self.assertEqual(summary["link"]["rig_timeout_s"], timeout_s)
         # Still publishing, at the last angle, to the end (from the second state: see above).
         self.assertEqual(states[-1][1].sequence, 3000)
         for _, m in states[1:]:
