@@ -42,9 +42,21 @@ using namespace steerfeel;
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void OnStop(int) { g_stop = 1; }
 
-// The gateway's safety faults in the plant health word of RIG_STATE (sim/health.h).
-std::uint32_t HealthOf(std::uint32_t f) {
+// What the stage reports while the chain comes up: no command yet (the FFb is not enabled), no
+// status yet (missing until recover_frames arrived in a row).
+constexpr std::uint32_t kStartupFaults = can::kSafetyCommandTimeout |
+                                         can::kSafetyFfbStatusMissing |
+                                         can::kSafetyRackStatusMissing;
+
+// The gateway's safety faults in the plant health word of RIG_STATE (sim/health.h). Until the
+// chain has been healthy once (commands and both statuses), the start-up conditions are
+// link_startup, a status bit: the start of a run is no fault; from then on they are faults.
+std::uint32_t HealthOf(std::uint32_t f, bool started) {
   std::uint32_t h = 0;
+  if (!started && (f & kStartupFaults)) {
+    h |= sim::kHealthLinkStartup;
+    f &= ~kStartupFaults;
+  }
   if (f & (can::kSafetyFfbStatusMissing | can::kSafetyRackStatusMissing |
            can::kSafetyFfbCounterFault | can::kSafetyRackCounterFault))
     h |= sim::kHealthActuatorLink;
@@ -237,7 +249,9 @@ class GatewayNode {
   void PublishRigState(double now) {
     control::SensorFrame s = core_.sensor();
     s.time_s = now - start_s_;
-    s.plant_health = HealthOf(core_.Faults(now));
+    const std::uint32_t faults = core_.Faults(now);
+    started_ = started_ || (faults & kStartupFaults) == 0;
+    s.plant_health = HealthOf(faults, started_);
     const steerfeel::rig_state_t m = lcmio::ToRigState(s, /*lockstep=*/false);
     lcmio::Encode(m, &buf_);
     lcm_.publish(lcmio::kRigStateChannel, buf_.data(), static_cast<unsigned>(buf_.size()));
@@ -255,6 +269,7 @@ class GatewayNode {
   double last_status_s_ = -1e300;
   long long received_ = 0, decode_errors_ = 0, non_finite_ = 0, rig_states_ = 0;
   long long send_failures_ = 0;
+  bool started_ = false;  // the chain has been healthy once (see HealthOf)
 };
 
 bool WriteFileAtomically(const std::string& path, const std::string& text, std::string* why) {

@@ -96,6 +96,8 @@ int main(int argc, char** argv) {
   cli.add_option("--rig-start-grace-s", vo.start_grace_s,
                  "--vehicle-only: no gap counts as missing in the run's first S seconds\n"
                  "(default 0.5)")->check(CLI::PositiveNumber)->needs(veh);
+  double time_scale = 1.0;
+  apps::AddTimeScaleOption(cli, &time_scale);
   cli.footer("Exit status: 0 the run passed or had no expectations, 1 it failed (an expectation,\n"
              "a fault, the feel node did not answer or no rig state came, the report), 2 bad\n"
              "usage or a bad scenario file, 130/143 stopped by SIGINT/SIGTERM.");
@@ -103,6 +105,9 @@ int main(int argc, char** argv) {
   if (vehicle_only && lockstep) {
     app.UsageError("--vehicle-only with --lockstep: the rig runs on its own clock, so "
                    "--vehicle-only is real time (leave --lockstep out)");
+  }
+  if (time_scale != 1.0 && !vehicle_only) {
+    app.UsageError("--time-scale is for --vehicle-only (the HIL chain on a slow machine)");
   }
   if (vehicle_only) realtime = true;  // implied: the rig's clock is the wall clock
   if (lockstep == realtime) app.UsageError("give --lockstep or --realtime (or --vehicle-only)");
@@ -167,16 +172,17 @@ int main(int argc, char** argv) {
   opt.make_link = [&](const sim::Scenario&) -> std::unique_ptr<sim::Link> {
     if (vehicle_only) {
       // Link and external rig in one: the loop runs the vehicle alone (sim/external_rig.h).
-      return std::make_unique<lcmio::VehicleOnlyLink>(lcm, vo, steerfeel::apps::WallSeconds,
-                                                      log.get());
+      // --time-scale: the link's timeouts on a clock 1/S as fast (the pacer: S x the period).
+      return std::make_unique<lcmio::VehicleOnlyLink>(
+          lcm, vo, [time_scale] { return apps::WallSeconds() / time_scale; }, log.get());
     }
     return std::make_unique<lcmio::LcmPlantLink>(lcm, lo, steerfeel::apps::WallSeconds, log.get());
   };
   if (realtime) {
-    opt.make_pacer = [](double period_s) -> std::unique_ptr<sim::Pacer> {
+    opt.make_pacer = [time_scale](double period_s) -> std::unique_ptr<sim::Pacer> {
       // Tick 0 waits for the feel node's first answer (vehicle only: the rig's first state);
       // the clock starts at tick 1.
-      return std::make_unique<apps::RealTimePacer>(period_s, /*first_paced_tick=*/1);
+      return std::make_unique<apps::RealTimePacer>(period_s * time_scale, /*first_paced_tick=*/1);
     };
   }
   const bool tty = isatty(STDERR_FILENO);
