@@ -1,9 +1,15 @@
 # The complete HIL chain without hardware, inside tools/vcan-vm on 2 CPUs: plant node (vehicle
 # only) + feel node + CAN gateway + virtual actuators run a thesis scenario; its expectations
-# are checked on what came back over the bus. --time-scale 10: the emulated CPU cannot hold
-# the 1 ms cadence (docs/can.md, "The HIL chain in CI").
+# are checked on what came back over the bus. --time-scale: the emulated CPU cannot hold the
+# 1 ms cadence (docs/can.md, "The HIL chain in CI"); measured: at 10x no overrun but a worst
+# period error of 6 ms of 10, so 20x; the sanitizers make the code 2-3x slower (21 overruns
+# at 10x), so 50x there. The scale stretches the clock only: physics and limits are the same.
 if(COMMAND steerfeel_add_vcan_test)
-  set(STEERFEEL_HIL_SCALE 10)
+  if(STEERFEEL_SANITIZE)
+    set(STEERFEEL_HIL_SCALE 50)
+  else()
+    set(STEERFEEL_HIL_SCALE 20)
+  endif()
   foreach(sc velocity_limiter_safe)
     steerfeel_add_vcan_test(NAME vcan.hil_chain.${sc}
       COMMAND "${STEERFEEL_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/hil_chain_test.py"
