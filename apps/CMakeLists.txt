@@ -26,6 +26,7 @@ steerfeel_add_app(steerfeel-curve steerfeel_curve.cc steerfeel_feel steerfeel_co
 steerfeel_add_app(steerfeel-sim steerfeel_sim.cc steerfeel_sim steerfeel_lcm steerfeel_realtime
                   Threads::Threads)
 steerfeel_add_app(steerfeel-replay steerfeel_replay.cc steerfeel_lcm steerfeel_sim steerfeel_config
+                  steerfeel_can steerfeel_can_codec
                   steerfeel_control nlohmann_json::nlohmann_json)
 # LCM nodes (src/lcm): the controller and the plant side as processes; the monitor.
 steerfeel_add_app(steerfeel-feel-node steerfeel_feel_node.cc steerfeel_lcm steerfeel_config)

@@ -205,6 +205,7 @@ class GatewayNode {
                         {"rack", RxJson(c.rack)}}},
             {"bus", {{"tx_frames", b.tx_frames}, {"rx_frames", b.rx_frames},
                      {"tx_timeouts", b.tx_timeouts}, {"tx_errors", b.tx_errors},
+                     {"rx_dropped", b.rx_dropped},
                      {"error_frames", b.error_frames}, {"bus_off", b.bus_off},
                      {"restarted", b.restarted}, {"controller_problems", b.controller_problems},
                      {"interface_down", b.interface_down}, {"reconnects", b.reconnects}}}};

@@ -55,6 +55,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app_common.h"
+#include "steerfeel/can/candump_log.h"
+#include "steerfeel/can/codec.h"
+#include "steerfeel/can/rig_adapter.h"
 #include "steerfeel/config/feel_yaml.h"
 #include "steerfeel/config/yaml_util.h"
 #include "steerfeel/control/controller.h"
@@ -107,6 +110,108 @@ struct LogScan {
   }
 };
 
+// A candump log (steerfeel-can-gateway --candump-log, candump -L) starts with '(' ; an LCM
+// log with its sync word 0xEDA1DA01.
+bool IsCandumpLog(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  const int c = std::fgetc(f);
+  std::fclose(f);
+  return c == '(';
+}
+
+// Encoder counts -> wheel angle for candump logs (the scenario's rig when one is given).
+can::RigAdapterParams g_adapter;
+// A candump log of a chain run with --time-scale S: its time stamps are S times apart.
+double g_time_scale = 1.0;
+
+// The states of a candump log of the rig's bus, as the gateway makes them: each FFB_Status with
+// a good CRC is one rig state (with the newest RACK_Status), paired with the newest VEH_Speed
+// as the vehicle state (the bus carries only the speed: the other vehicle fields are 0);
+// time_s from the log's time stamps, from 0 at the first frame. The recorded tau_ref of state k
+// is the first FFB_TorqueCmd after it (what the gateway sent: after its safety stage). Frames
+// with a bad CRC, other IDs and other interfaces' frames than the first one's are counted as
+// other events. @throws std::runtime_error "LOG:LINE: ..." for a malformed line.
+template <class OnState>
+void ForEachCandumpState(const std::string& path, LogScan& c, bool collect, OnState on_state) {
+  can::CandumpLogReader reader(path);
+  std::optional<vehicle_state_t> veh;
+  rig_state_t rig{};
+  rig.pacing = rig_state_t::PACING_REALTIME;
+  std::optional<double> t0;
+  std::string iface;
+  bool answered = true;
+  while (std::optional<can::CandumpRecord> r = reader.Next()) {
+    if (!t0) {
+      t0 = r->time_s;
+      iface = r->iface;
+    }
+    const can::CanFrame& f = r->frame;
+    const double t = (r->time_s - *t0) / g_time_scale;
+    ++c.bytes;
+    if (r->iface != iface || f.error || f.extended || f.fd || f.rtr) {
+      ++c.other_events;
+      continue;
+    }
+    if (f.id == can::FfbStatus::kSpec.frame_id) {
+      can::FfbStatus m;
+      if (!can::Decode(f.data, f.len, &m).ok()) {
+        ++c.other_events;
+        continue;
+      }
+      ++c.rig_states;
+      rig.time_s = t;
+      ++rig.sequence;
+      rig.encoder_angle_rad = can::WheelAngleFromRotorCounts(m.rotor_position_counts, g_adapter);
+      rig.encoder_rate_rads = m.speed_rads;
+      rig.estimated_torque_Nm = m.torque_estimate_Nm;
+      answered = false;
+      if (veh) {
+        if (collect) c.state_times_s.push_back(t);
+        veh->time_s = t;
+        on_state(State{rig, *veh});
+      } else {
+        ++c.unpaired;
+      }
+    } else if (f.id == can::RackStatus::kSpec.frame_id) {
+      can::RackStatus m;
+      if (!can::Decode(f.data, f.len, &m).ok()) {
+        ++c.other_events;
+        continue;
+      }
+      rig.pinion_angle_rad = m.pinion_angle_rad;
+      rig.pinion_rate_rads = m.pinion_rate_rads;
+    } else if (f.id == can::VehSpeed::kSpec.frame_id) {
+      can::VehSpeed m;
+      if (!can::Decode(f.data, f.len, &m).ok()) {
+        ++c.other_events;
+        continue;
+      }
+      ++c.vehicle_states;
+      vehicle_state_t v{};
+      v.time_s = t;
+      v.sequence = c.vehicle_states;
+      v.speed_mps = m.speed_mps;
+      v.friction_estimate = 1.0;
+      v.stationary = std::abs(m.speed_mps) < control::kStationarySpeed_mps;
+      veh = v;
+    } else if (f.id == can::FfbTorqueCmd::kSpec.frame_id) {
+      can::FfbTorqueCmd m;
+      if (!can::Decode(f.data, f.len, &m).ok()) {
+        ++c.other_events;
+        continue;
+      }
+      ++c.commands;
+      if (collect && !answered && rig.sequence > 0) {
+        c.answers.emplace_back(rig.sequence, m.enable ? m.torque_setpoint_Nm : 0.0);
+      }
+      answered = true;
+    } else {
+      ++c.other_events;
+    }
+  }
+}
+
 // Reads and decodes every event, calls on_state for each rig state paired with the latest
 // vehicle state before it in the log whose time_s is at or before its own, and (if `scan`)
 // counts and collects into it. Streams: memory does not grow with the log. @throws
@@ -114,9 +219,13 @@ struct LogScan {
 // our channels that does not decode.
 template <class OnState>
 void ForEachState(const std::string& path, LogScan* scan, OnState on_state) {
-  lcmio::EventLogReader reader(path);
   LogScan ignored;
   LogScan& c = scan ? *scan : ignored;
+  if (IsCandumpLog(path)) {
+    ForEachCandumpState(path, c, scan != nullptr, on_state);
+    return;  // answers come in order, one per state: nothing to sort
+  }
+  lcmio::EventLogReader reader(path);
   std::optional<vehicle_state_t> veh;
   while (true) {
     const long long at = reader.offset();
@@ -279,6 +388,7 @@ feel::FeelParams LoadParams(const std::string& file, const std::vector<std::stri
 int main(int argc, char** argv) {
   apps::App app("steerfeel-replay",
                 "Re-runs the controller open loop on the rig and vehicle states of an LCM log\n"
+                "(or of a candump log of the rig's CAN bus)\n"
                 "and writes OUT/NAME/run.csv (ref_torque_Nm: the new tau_ref,\n"
                 "recorded_ref_torque_Nm: the logged one), summary.json and plots.");
   std::string log, out, scenario_file, params_file, features, name;
@@ -286,7 +396,10 @@ int main(int argc, char** argv) {
   double period_s = 0.0;
   bool no_plots = false;
   CLI::App& cli = app.cli();
-  cli.add_option("LOG", log, "LCM event log (steerfeel-sim --lcm-log, lcm-logger)")->required();
+  cli.add_option("LOG", log,
+                 "LCM event log (steerfeel-sim --lcm-log, lcm-logger), or a candump log\n"
+                 "(steerfeel-can-gateway --candump-log, candump -L): the bus carries only the\n"
+                 "vehicle's speed, so its other fields are 0 then")->required();
   cli.add_option("-o,--out", out, "output folder (created if missing)")
       ->type_name("OUT")->required();
   auto* sc_opt = cli.add_option("--scenario", scenario_file,
@@ -311,10 +424,15 @@ int main(int argc, char** argv) {
   cli.add_flag("--no-plots", no_plots, "skip the PNG plots and index.html (no Python needed)");
   cli.add_option("--name", name, "the run's folder under OUT (default: NAME_replay)")
       ->type_name("NAME");
+  double time_scale = 1.0;
+  cli.add_option("--time-scale", time_scale,
+                 "a candump log of a run with --time-scale S: its times are divided by S")
+      ->check(CLI::Range(1.0, 1000.0));
   cli.footer("Exit status: 0 replayed, 1 a bad or truncated log (the message names the file\n"
              "and byte offset), a log without a state to replay, a file that cannot be written\n"
              "or a failed report, 2 bad usage or a bad scenario or parameter file.");
   if (auto rc = app.Parse(argc, argv)) return *rc;
+  g_time_scale = time_scale;
   if (scenario_file.empty() == params_file.empty()) {
     app.UsageError("give exactly one of --scenario FILE and --params FILE");
   }
@@ -338,6 +456,9 @@ int main(int argc, char** argv) {
     }
     cp.feel = sc.feel;
     cp.steering_ratio = sc.rig.steering_ratio;
+    g_adapter.counts_per_rev = sc.rig.encoder.counts_per_rev;  // candump logs: counts -> angle
+    g_adapter.gearbox_ratio = sc.rig.gearbox.ratio;
+    g_adapter.Validate();
   } catch (const std::exception& e) {
     app.Error(e.what());
     return apps::kExitUsage;

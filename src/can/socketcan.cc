@@ -49,6 +49,7 @@ SocketCan::~SocketCan() { Close(); }
 void SocketCan::Close() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
+  dropped_base_ = stats_.rx_dropped;  // a new socket counts from 0 again
 }
 
 bool SocketCan::Open(std::string* error) {
@@ -112,6 +113,14 @@ bool SocketCan::Open(std::string* error) {
   const int on = 1;
   if (::setsockopt(s, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) < 0)
     return fail("SO_TIMESTAMPNS");
+  if (::setsockopt(s, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) < 0) return fail("SO_RXQ_OVFL");
+  if (options_.receive_buffer_bytes > 0) {
+    // FORCE passes net.core.rmem_max (needs CAP_NET_ADMIN); else the capped request.
+    const int n = options_.receive_buffer_bytes;
+    if (::setsockopt(s, SOL_SOCKET, SO_RCVBUFFORCE, &n, sizeof n) < 0 &&
+        ::setsockopt(s, SOL_SOCKET, SO_RCVBUF, &n, sizeof n) < 0)
+      return fail("SO_RCVBUF");
+  }
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifindex;
@@ -224,7 +233,7 @@ SocketCan::Result SocketCan::Receive(CanFrame* frame, double timeout_s) {
     }
     canfd_frame buf{};
     iovec iov{&buf, sizeof buf};
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
     msghdr msg{};
     msg.msg_iov = &iov;
     msg.msg_iovlen = 1;
@@ -289,6 +298,10 @@ SocketCan::Result SocketCan::Receive(CanFrame* frame, double timeout_s) {
         timespec ts{};
         std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
         f.time_s = static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+      } else if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+        std::uint32_t dropped = 0;  // the socket's running total
+        std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
+        stats_.rx_dropped = dropped_base_ + dropped;
       }
     }
     if (f.error) {

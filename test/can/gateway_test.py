@@ -152,7 +152,9 @@ class GatewayOnVcan(unittest.TestCase):
                      lambda ch, d: cls.rig_states.append(rig_state_t.decode(d)))
         lc.subscribe("STEERFEEL_STATUS", lambda ch, d: cls.statuses.append(status_t.decode(d)))
         dump_out = open(cls.candump_path + ".tmp", "w")
-        dump = subprocess.Popen(["candump", "-L", IFACE], stdout=dump_out)
+        # A large receive buffer (-r, SO_RCVBUFFORCE as root): on the emulated CPU candump is
+        # scheduled late and must not lose frames of the bursts it then reads.
+        dump = subprocess.Popen(["candump", "-L", "-r", "8388608", IFACE], stdout=dump_out)
         status = StatusSender(cls.db, counts=9216, pinion=0.5)
         status.start()
         time.sleep(0.5)  # candump has no ready signal

@@ -108,6 +108,7 @@ class HilChainOnVcan(unittest.TestCase):
             self.assertEqual(st["safety"][stream]["crc_errors"], 0, st)
             self.assertEqual(st["safety"][stream]["counter_errors"], 0, st)
         self.assertEqual(st["gateway"]["foreign"], 0, st)
+        self.assertEqual(st["bus"]["rx_dropped"], 0, st)  # the kernel lost nothing for us
         self.assertGreater(st["gateway"]["sensor_frames"], 1000, st)
 
 

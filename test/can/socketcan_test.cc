@@ -173,6 +173,25 @@ TEST_F(VcanTest, ErrorFramesAreCountedByClassAndNeverReturnedAsData) {
   EXPECT_EQ(DescribeErrorFrame(busoff), "controller problem (error passive), bus-off");
 }
 
+TEST_F(VcanTest, FramesTheKernelDropsForAFullQueueAreCountedNoneVanishUnseen) {
+  SocketCan::Options small = Opt();
+  small.receive_buffer_bytes = 1;  // the kernel's minimum: a few frames
+  SocketCan rx(small), tx(Opt());
+  const int sent = 500;
+  for (int i = 0; i < sent; ++i) {
+    ASSERT_EQ(tx.Send(Frame(0x100, {static_cast<std::uint8_t>(i)}), 0.1), SocketCan::Result::kOk);
+  }
+  CanFrame got;
+  while (rx.Receive(&got, 0.05) == SocketCan::Result::kOk) {
+  }
+  // The kernel stamps its drop count on each frame it queues: the drops after the last queued
+  // one show with the next frame. Then every frame was either read or counted as dropped.
+  ASSERT_EQ(tx.Send(Frame(0x100, {0xFF}), 0.1), SocketCan::Result::kOk);
+  ASSERT_EQ(rx.Receive(&got, 1.0), SocketCan::Result::kOk);
+  EXPECT_GT(rx.stats().rx_dropped, 0u);
+  EXPECT_EQ(rx.stats().rx_frames + rx.stats().rx_dropped, static_cast<std::uint64_t>(sent + 1));
+}
+
 TEST_F(VcanTest, ReconnectsByItselfWhenTheInterfaceGoesDownAndComesBack) {
   SocketCan rx(Opt()), tx(Opt());
   ASSERT_EQ(tx.Send(Frame(0x10, {1}), 0.1), SocketCan::Result::kOk);

@@ -42,3 +42,9 @@ if(COMMAND steerfeel_add_vcan_test)
     ENVIRONMENT "STEERFEEL_LCM_PYTHONPATH=${STEERFEEL_LCM_PYTHONPATH}"
     TIMEOUT 600 SMP 2 LABELS "can;apps")
 endif()
+
+# steerfeel-replay on a candump log made with python cantools (host).
+add_test(NAME can.replay_candump
+  COMMAND "${STEERFEEL_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/replay_candump_test.py"
+          $<TARGET_FILE:steerfeel-replay> "${STEERFEEL_CAN_DBC}" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(can.replay_candump PROPERTIES LABELS "can;apps" TIMEOUT 300)

@@ -53,6 +53,9 @@ struct CanStats {
   std::uint64_t no_ack = 0;                 // CAN_ERR_ACK
   std::uint64_t lost_arbitration = 0;       // CAN_ERR_LOSTARB
   std::uint64_t bus_errors = 0;             // CAN_ERR_BUSERROR
+  std::uint64_t rx_dropped = 0;             // frames the kernel dropped for a full receive
+                                            // queue (SO_RXQ_OVFL): lost before we read them;
+                                            // known with the next frame that is queued
   std::uint64_t interface_down = 0;         // times the interface was found down or gone
   std::uint64_t reconnects = 0;             // successful reopen after a down
 };
@@ -73,6 +76,7 @@ class SocketCan {
     std::vector<CanFilter> filters;    // empty = receive every data frame
     bool receive_own = false;          // see our own sent frames (CAN_RAW_RECV_OWN_MSGS)
     double reconnect_interval_s = 0.1; // while down: how often to try to reopen
+    int receive_buffer_bytes = 1 << 20; // SO_RCVBUF(FORCE): room for bursts after a late turn
   };
 
   enum class Result { kOk, kTimeout, kDown, kError };
@@ -115,6 +119,7 @@ class SocketCan {
   CanStats stats_;
   std::string last_error_;
   double last_attempt_s_ = -1e300;  // monotonic time of the last reopen attempt
+  std::uint64_t dropped_base_ = 0;  // rx_dropped of the sockets before this one
 };
 
 /// Decodes an error frame's class bits into a short text ("bus-off", "controller problem
