@@ -97,6 +97,7 @@ class StatusSender(threading.Thread):
         super().__init__(daemon=True)
         self.db, self.counts, self.pinion = db, counts, pinion
         self.stop = threading.Event()
+        self.paused = threading.Event()  # set: the actuators fall silent
 
     def run(self):
         ffb = self.db.get_message_by_name("FFB_Status")
@@ -114,6 +115,9 @@ class StatusSender(threading.Thread):
         tx = CanSender(IFACE)
         k = 0
         while not self.stop.is_set():
+            if self.paused.is_set():
+                time.sleep(0.001)
+                continue
             tx.send(ffb.frame_id, ffb_frames[k % 16])
             if k % 2 == 0:
                 tx.send(rack.frame_id, rack_frames[(k // 2) % 16])
@@ -200,6 +204,11 @@ class GatewayOnVcan(unittest.TestCase):
             tx.close()
             listen(0.3)
             publish(3.0, 0.6)     # commands again: re-enabled, fading in
+            status.paused.set()   # the actuators fall silent for 3 status timeouts
+            cls.pause_wall = time.time()
+            publish(3.0, 3 * STATUS_TIMEOUT)
+            status.paused.clear()
+            publish(3.0, 0.6)     # and come back: the fault clears after recover_frames
             gw.send_signal(signal.SIGTERM)
             cls.gw_err = gw.communicate(timeout=20)[1]
             cls.gw_rc = gw.returncode
@@ -324,6 +333,20 @@ class GatewayOnVcan(unittest.TestCase):
         gw = [s for s in self.statuses if s.node == "can-gateway"]
         self.assertTrue(gw)
         self.assertTrue(any(s.fault_codes & status_t.FAULT_COMMAND_TIMEOUT for s in gw))
+
+    def test_silent_actuators_are_a_fault_in_status_and_rig_state(self):
+        gw = [s for s in self.statuses if s.node == "can-gateway"]
+        self.assertTrue(any(s.fault_codes & status_t.FAULT_ACTUATOR_STATUS for s in gw))
+        # sim/health.h kHealthActuatorLink = 1 << 19: the first rig states after the silence
+        # carry it (latched until recover_frames good frames), the last ones no longer.
+        actuator_link = 1 << 19
+        flagged = [m for m in self.rig_states if m.health & actuator_link]
+        self.assertTrue(flagged)
+        self.assertFalse(self.rig_states[-1].health & actuator_link)
+        # ... and no rig state was made while the actuators were silent: none carries their
+        # data for that time (the sequence has no repeats).
+        seqs = [m.sequence for m in self.rig_states]
+        self.assertEqual(len(seqs), len(set(seqs)))
 
     def test_the_gateways_own_candump_log_matches_candumps(self):
         mine = []
