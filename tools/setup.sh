@@ -10,7 +10,7 @@ venv=${STEERFEEL_VENV:-$repo/.venv}
 apt_pkgs=(cmake ninja-build g++ pkg-config git libeigen3-dev libyaml-cpp-dev libgtest-dev
           libbenchmark-dev libode-dev libcli11-dev nlohmann-json3-dev python3-venv time
           liblcm-dev liblcm-bin liblcm-java libglib2.0-dev libjchart2d-java openjdk-17-jdk-headless
-          qemu-system-x86 can-utils busybox-static iproute2 cpio)
+          qemu-system-x86 can-utils busybox-static iproute2)
 missing=()
 for p in "${apt_pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
