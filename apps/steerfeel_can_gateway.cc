@@ -135,16 +135,21 @@ class GatewayNode {
       Log(f.time_s, f);
       if (core_.OnFrame(t, f)) PublishRigState(t);
     }
-    SendDue(Clock());
+    SendDue();
     const double t = Clock();
     if (t - last_status_s_ >= 0.1) PublishStatus(t);
     return true;
   }
 
-  void SendDue(double now) {
+  // The frames due now. The candump log gets, for a sent frame, the wall-clock time at which
+  // the gateway made it (read together with its own clock), not the write's: on a loaded
+  // machine the write may come later, and the log then still shows the timing the safety
+  // stage worked with (received frames carry the kernel's receive time).
+  void SendDue() {
+    const double now = Clock();
+    const double real = RealtimeSeconds();
     can::CanFrame out[3];
     const int n = core_.DueFrames(now, out);
-    const double real = RealtimeSeconds();
     for (int i = 0; i < n; ++i) {
       const can::SocketCan::Result r = bus_.Send(out[i], 0.001);
       if (r == can::SocketCan::Result::kOk) {
@@ -174,6 +179,28 @@ class GatewayNode {
     if (f & can::kSafetyNonFiniteCommand) s.fault_codes |= steerfeel::status_t::FAULT_NON_FINITE;
     if (decode_errors_ > 0) s.fault_codes |= steerfeel::status_t::FAULT_DECODE;
     s.reason = Reason(f);
+    // Error frames since the last STATUS (the transport counts them by class).
+    const can::CanStats& b = bus_.stats();
+    if (b.error_frames > last_bus_.error_frames) {
+      s.fault_codes |= steerfeel::status_t::FAULT_CAN_BUS;
+      std::string e = "CAN error frames: " + std::to_string(b.error_frames - last_bus_.error_frames);
+      auto add = [&](std::uint64_t now_n, std::uint64_t then_n, const char* what) {
+        if (now_n > then_n) e += std::string(", ") + what + " " + std::to_string(now_n - then_n);
+      };
+      add(b.bus_off, last_bus_.bus_off, "bus-off");
+      add(b.restarted, last_bus_.restarted, "restarted");
+      add(b.controller_problems, last_bus_.controller_problems, "controller problems");
+      add(b.protocol_violations, last_bus_.protocol_violations, "protocol violations");
+      add(b.no_ack, last_bus_.no_ack, "no ACK");
+      s.reason += (s.reason.empty() ? "" : "; ") + e;
+      if (s.state == steerfeel::status_t::STATE_OK) s.state = steerfeel::status_t::STATE_DEGRADED;
+    }
+    if (!bus_.up()) {
+      s.reason += (s.reason.empty() ? "" : "; ") + std::string("CAN interface down: ") +
+                  bus_.last_error();
+      s.state = steerfeel::status_t::STATE_FAULT;
+    }
+    last_bus_ = b;
     const can::SafetyCounters& c = core_.safety().counters();
     const can::GatewayCounters& g = core_.counters();
     s.received = received_ + c.ffb.accepted + c.rack.accepted;
@@ -271,6 +298,7 @@ class GatewayNode {
   long long received_ = 0, decode_errors_ = 0, non_finite_ = 0, rig_states_ = 0;
   long long send_failures_ = 0;
   bool started_ = false;  // the chain has been healthy once (see HealthOf)
+  can::CanStats last_bus_;  // at the last STATUS
 };
 
 bool WriteFileAtomically(const std::string& path, const std::string& text, std::string* why) {
@@ -404,7 +432,7 @@ int main(int argc, char** argv) {
         core.Shutdown();
         const double until = apps::WallSeconds() + 0.1;
         while (!core.ShutdownComplete() && apps::WallSeconds() < until) {
-          node.SendDue(node.Clock());
+          node.SendDue();
           ::usleep(200);
         }
         rc = apps::kExitFailed;

@@ -9,8 +9,9 @@ python cantools as independent peers:
   frame the gateway sent is checked: E2E CRC, alive counter +1 mod 16, torque clamp, slew-rate
   limit, the ramp to zero after the commands stop, disable after it, and zero torque with the
   FFb disabled after SIGTERM;
-- cansend injects a foreign frame, a status frame with a bad CRC and one with a wrong length:
-  the gateway rejects and counts each (its --stats-json);
+- cansend injects a foreign frame, a status frame with a bad CRC, one with a wrong length and a
+  bus-off error frame: the gateway rejects and counts each (its --stats-json), the error frame
+  is in STATUS;
 - RIG_STATE carries the wheel angle the rotor counts mean (9216 counts = pi/2 rad at 1:9).
 
 usage: gateway_test.py GATEWAY DBC OUTDIR"""
@@ -197,11 +198,12 @@ class GatewayOnVcan(unittest.TestCase):
             publish(20.0, 0.6)    # clamped to 12 N m
             publish(-20.0, 0.6)   # -12 N m, slew-limited on the way
             listen(CMD_TIMEOUT + RAMP_DOWN + 0.5)  # no command: ramp to 0, then disabled
-            tx = CanSender(IFACE)
-            tx.send(0x7AB, b"\x01\x02")                # foreign
-            tx.send(0x210, b"\x00" * 8)                # FFB_Status with a bad CRC (see below)
-            tx.send(0x210, b"\x00")                    # FFB_Status of the wrong length
-            tx.close()
+            # can-utils' cansend as the independent peer of the rejections:
+            for frame in ("7AB#0102",                  # foreign
+                          "210#0000000000000000",      # FFB_Status with a bad CRC (see below)
+                          "210#00",                    # FFB_Status of the wrong length
+                          "20000040#0000000000000000"):  # an error frame: bus-off
+                subprocess.run(["cansend", IFACE, frame], check=True, timeout=30)
             listen(0.3)
             publish(3.0, 0.6)     # commands again: re-enabled, fading in
             status.paused.set()   # the actuators fall silent for 3 status timeouts
@@ -254,8 +256,18 @@ class GatewayOnVcan(unittest.TestCase):
         m = self.db.get_message_by_name("FFB_Status")
         self.assertFalse(crc_ok(m, b"\x00" * 8))
 
-    def torques(self):
+    def torques(self, own_log=False):
+        """(time, set-point, enable, mode) of every FFB_TorqueCmd: candump's recording, or the
+        gateway's own log, whose times are when the gateway made each frame."""
         m, frames = self.sent("FFB_TorqueCmd")
+        if own_log:
+            frames = []
+            with open(self.gw_log) as f:
+                for line in f:
+                    t, _, fr = line.split()
+                    cid, data = fr.split("#")
+                    if int(cid, 16) == m.frame_id:
+                        frames.append((float(t.strip("()")), bytes.fromhex(data)))
         out = []
         for t, d in frames:
             s = m.decode(d, decode_choices=False)
@@ -263,7 +275,10 @@ class GatewayOnVcan(unittest.TestCase):
         return out
 
     def test_torque_is_held_clamped_and_slew_limited(self):
-        tq = self.torques()
+        # On the times the gateway made the frames (its own log; the same frames as candump's,
+        # checked below): candump's receive times carry the emulated CPU's scheduling delays
+        # of each write, which the rule does not bound.
+        tq = self.torques(own_log=True)
         values = [v for _, v, _, _ in tq]
         self.assertIn(3.0, [round(v, 3) for v in values])
         self.assertAlmostEqual(max(values), MAX_TORQUE, places=3)
@@ -273,13 +288,13 @@ class GatewayOnVcan(unittest.TestCase):
             if not e1:
                 self.assertEqual(v1, 0.0)  # a disabled FFb is sent 0 N m (shutdown: at once)
                 continue
-            # Slew: at most the rate over the time between the gateway's sends (candump's receive
-            # times; +1 ms for their jitter) and one DBC resolution step.
-            self.assertLessEqual(abs(v1 - v0), MAX_RATE * (t1 - t0 + 0.001) + 0.001,
+            # Slew: at most the rate over the time between the frames (the log's microsecond
+            # resolution: +2 us) and one DBC resolution step (0.001 N m).
+            self.assertLessEqual(abs(v1 - v0), MAX_RATE * (t1 - t0 + 2e-6) + 0.001,
                                  "step %.3f -> %.3f at %.6f" % (v0, v1, t1))
 
     def test_torque_ramps_to_zero_after_the_commands_stop_then_the_ffb_is_disabled(self):
-        tq = self.torques()
+        tq = self.torques(own_log=True)  # the ramp is timed on the gateway's clock
         # The last frame at full -12 N m, then the ramp: magnitudes never grow until 0.
         i_full = max(i for i, (_, v, _, _) in enumerate(tq) if abs(v + MAX_TORQUE) < 1e-3 and
                      i < len(tq) - 1 and abs(tq[i + 1][1]) < MAX_TORQUE - 1e-3)
@@ -317,6 +332,8 @@ class GatewayOnVcan(unittest.TestCase):
         self.assertEqual(st["gateway"]["malformed"], 1, st)
         self.assertEqual(st["safety"]["ffb"]["crc_errors"], 1, st)
         self.assertEqual(st["gateway"]["id_conflicts"], 0, st)
+        self.assertEqual(st["bus"]["error_frames"], 1, st)
+        self.assertEqual(st["bus"]["bus_off"], 1, st)
         self.assertGreaterEqual(st["safety"]["command_timeouts"], 1, st)
 
     def test_rig_state_carries_the_angles_the_status_frames_mean(self):
@@ -333,6 +350,11 @@ class GatewayOnVcan(unittest.TestCase):
         gw = [s for s in self.statuses if s.node == "can-gateway"]
         self.assertTrue(gw)
         self.assertTrue(any(s.fault_codes & status_t.FAULT_COMMAND_TIMEOUT for s in gw))
+
+    def test_status_reports_the_bus_off_error_frame(self):
+        gw = [s for s in self.statuses if s.node == "can-gateway"]
+        self.assertTrue(any(s.fault_codes & status_t.FAULT_CAN_BUS and "bus-off" in s.reason
+                            for s in gw))
 
     def test_silent_actuators_are_a_fault_in_status_and_rig_state(self):
         gw = [s for s in self.statuses if s.node == "can-gateway"]
