@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -120,6 +121,16 @@ std::optional<LogEvent> EventLogReader::Next() {
   }
   offset_ += 28 + clen + dlen;
   return ev;
+}
+
+void WriteKeepingFirstError(EventLogWriter* log, std::string* error, const std::string& channel,
+                            double time_s, const void* data, std::size_t size) noexcept {
+  if (!log) return;
+  try {
+    log->Write(channel, std::llround(time_s * 1e6), data, size);
+  } catch (const std::exception& e) {
+    if (error->empty()) *error = e.what();
+  }
 }
 
 }  // namespace steerfeel::lcmio

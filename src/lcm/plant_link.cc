@@ -34,13 +34,8 @@ LcmPlantLink::~LcmPlantLink() {
 }
 
 void LcmPlantLink::Log(const std::string& channel, const void* data, std::size_t size,
-                       double now_s) {
-  if (!log_) return;
-  try {
-    log_->Write(channel, std::llround(now_s * 1e6), data, size);
-  } catch (const std::exception& e) {
-    if (error_.empty()) error_ = e.what();
-  }
+                        double now_s) {
+  WriteKeepingFirstError(log_, &error_, channel, now_s, data, size);
 }
 
 void LcmPlantLink::PublishFrame(double now_s) {
@@ -143,17 +138,7 @@ void LcmPlantLink::OnCommand(const ::lcm::ReceiveBuffer* rbuf, const std::string
   if (have_debug_ && debug_.answers_sequence == m.answers_sequence) feel_ = ToFeelOutput(debug_);
 }
 
-bool LcmPlantLink::HandleFor(double wait_s) {
-  wait_s = std::max(0.0, wait_s);
-  if (lcm_.getFileno() != fd_) fd_ = TuneLcmSocket(lcm_);  // reconnected
-  if (fd_ < 0) return false;  // tcpq: the hub is not reachable
-  switch (WaitReadable(fd_, wait_s)) {
-    case WaitResult::kTimeout: return true;
-    case WaitResult::kFailed: return false;
-    case WaitResult::kReadable: break;
-  }
-  return lcm_.handle() == 0;
-}
+bool LcmPlantLink::HandleFor(double wait_s) { return HandleOneFor(lcm_, &fd_, wait_s); }
 
 std::optional<control::ActuatorCommand> LcmPlantLink::ReceiveCommand() {
   if (!error_.empty()) return std::nullopt;

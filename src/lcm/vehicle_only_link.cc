@@ -60,26 +60,11 @@ VehicleOnlyLink::~VehicleOnlyLink() {
 }
 
 void VehicleOnlyLink::Log(const std::string& channel, const void* data, std::size_t size,
-                          double now_s) {
-  if (!log_) return;
-  try {
-    log_->Write(channel, std::llround(now_s * 1e6), data, size);
-  } catch (const std::exception& e) {
-    if (error_.empty()) error_ = e.what();
-  }
+                           double now_s) {
+  WriteKeepingFirstError(log_, &error_, channel, now_s, data, size);
 }
 
-bool VehicleOnlyLink::HandleFor(double wait_s) {
-  wait_s = std::max(0.0, wait_s);
-  if (lcm_.getFileno() != fd_) fd_ = TuneLcmSocket(lcm_);  // reconnected
-  if (fd_ < 0) return false;  // tcpq: the hub is not reachable
-  switch (WaitReadable(fd_, wait_s)) {
-    case WaitResult::kTimeout: return true;
-    case WaitResult::kFailed: return false;
-    case WaitResult::kReadable: break;
-  }
-  return lcm_.handle() == 0;
-}
+bool VehicleOnlyLink::HandleFor(double wait_s) { return HandleOneFor(lcm_, &fd_, wait_s); }
 
 void VehicleOnlyLink::Drain() {
   if (!error_.empty()) return;

@@ -51,6 +51,11 @@ class EventLogWriter {
   std::string buf_;
 };
 
+/// For a link or node whose log must not stop the loop: writes one event to `log` (nothing if
+/// null); a failed write is kept in *error if it is empty (the first error wins), not thrown.
+void WriteKeepingFirstError(EventLogWriter* log, std::string* error, const std::string& channel,
+                            double time_s, const void* data, std::size_t size) noexcept;
+
 class EventLogReader {
  public:
   /// @throws std::runtime_error if the file cannot be opened.

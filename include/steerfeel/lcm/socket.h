@@ -13,4 +13,9 @@ namespace steerfeel::lcmio {
 /// reconnect (the file descriptor changes). Returns the descriptor it looked at (-1: none).
 int TuneLcmSocket(::lcm::LCM& lcm);
 
+/// Waits at most wait_s (< 0: 0) for the LCM socket and handles one message. *fd is the
+/// descriptor last tuned; after a reconnect (a new descriptor) the new one is tuned first.
+/// True: one message handled or the wait ended; false: no connection or LCM failed.
+bool HandleOneFor(::lcm::LCM& lcm, int* fd, double wait_s);
+
 }  // namespace steerfeel::lcmio
