@@ -46,33 +46,31 @@ VirtualActuators::VirtualActuators(const sim::Scenario& sc, double command_timeo
   rig_.Reset(sc.initial_wheel_angle_rad, pinion0);
 }
 
+template <class M>
+bool VirtualActuators::Accept(const can::CanFrame& f, M* m, const bool* have,
+                              std::uint8_t* last_counter) {
+  const can::DecodeResult r = can::Decode(f.data, f.len, m);
+  if (!r.ok()) {
+    ++(r.status == can::CodecStatus::kBadCrc ? n_.crc_errors : n_.malformed);
+    return false;
+  }
+  // A stale frame (the counter did not advance) is dropped; a gap is accepted (resync).
+  if (have && *have && r.counter == *last_counter) {
+    ++n_.repeated;
+    return false;
+  }
+  if (last_counter) *last_counter = r.counter;
+  return true;
+}
+
 void VirtualActuators::OnFrame(double now_s, const can::CanFrame& f) {
   if (f.error || f.extended || f.rtr || f.fd) {
     ++n_.foreign;
     return;
   }
-  // A stale frame (the counter did not advance) is dropped; a gap is accepted (resync).
-  auto fresh = [&](bool* have, std::uint8_t* last, std::uint8_t counter) {
-    if (*have && counter == *last) {
-      ++n_.repeated;
-      return false;
-    }
-    *have = true;
-    *last = counter;
-    return true;
-  };
   if (f.id == can::FfbTorqueCmd::kSpec.frame_id) {
     can::FfbTorqueCmd m;
-    const can::DecodeResult r = can::Decode(f.data, f.len, &m);
-    if (r.status == can::CodecStatus::kBadCrc) {
-      ++n_.crc_errors;
-      return;
-    }
-    if (!r.ok()) {
-      ++n_.malformed;
-      return;
-    }
-    if (!fresh(&have_ffb_counter_, &ffb_counter_rx_, r.counter)) return;
+    if (!Accept(f, &m, &have_ffb_, &ffb_counter_rx_)) return;
     ffb_ = m;
     have_ffb_ = true;
     ffb_s_ = now_s;
@@ -80,27 +78,14 @@ void VirtualActuators::OnFrame(double now_s, const can::CanFrame& f) {
     ++n_.commands_accepted;
   } else if (f.id == can::RackPosCmd::kSpec.frame_id) {
     can::RackPosCmd m;
-    const can::DecodeResult r = can::Decode(f.data, f.len, &m);
-    if (r.status == can::CodecStatus::kBadCrc) {
-      ++n_.crc_errors;
-      return;
-    }
-    if (!r.ok()) {
-      ++n_.malformed;
-      return;
-    }
-    if (!fresh(&have_rack_counter_, &rack_counter_rx_, r.counter)) return;
+    if (!Accept(f, &m, &have_rack_, &rack_counter_rx_)) return;
     rack_ = m;
     have_rack_ = true;
     rack_s_ = now_s;
     ++n_.commands_accepted;
   } else if (f.id == can::VehSpeed::kSpec.frame_id) {
     can::VehSpeed m;
-    const can::DecodeResult r = can::Decode(f.data, f.len, &m);
-    if (!r.ok()) {
-      ++(r.status == can::CodecStatus::kBadCrc ? n_.crc_errors : n_.malformed);
-      return;
-    }
+    if (!Accept(f, &m, nullptr, nullptr)) return;
     speed_mps_ = m.speed_mps;
     have_speed_ = true;
   } else if (f.id != can::FfbStatus::kSpec.frame_id && f.id != can::RackStatus::kSpec.frame_id) {

@@ -58,6 +58,11 @@ class VirtualActuators {
   const VirtualActuatorCounters& counters() const { return n_; }
 
  private:
+  // Decodes f into *m (bad CRC / malformed: counted, false); with `have`: a counter equal to
+  // *last_counter of an accepted frame (*have) is a stale repeat (counted, false).
+  template <class M>
+  bool Accept(const can::CanFrame& f, M* m, const bool* have, std::uint8_t* last_counter);
+
   const sim::Scenario& sc_;
   plant::Rig rig_;
   std::unique_ptr<plant::Driver> driver_;
@@ -69,8 +74,7 @@ class VirtualActuators {
   can::RackPosCmd rack_{};
   double ffb_s_ = 0.0, rack_s_ = 0.0;
   bool ffb_timed_out_ = false, rack_timed_out_ = false;
-  bool have_ffb_counter_ = false, have_rack_counter_ = false;
-  std::uint8_t ffb_counter_rx_ = 0, rack_counter_rx_ = 0;
+  std::uint8_t ffb_counter_rx_ = 0, rack_counter_rx_ = 0;  // of the last accepted command
   double speed_mps_ = 0.0;
   bool have_speed_ = false;
   can::AliveCounter ffb_counter_tx_, rack_counter_tx_;

@@ -63,16 +63,7 @@ bool GatewayCore::OnFrame(double now_s, const CanFrame& f) {
   }
   if (f.id == FfbStatus::kSpec.frame_id) {
     FfbStatus m;
-    const DecodeResult r = Decode(f.data, f.len, &m);
-    if (r.status == CodecStatus::kBadCrc) {
-      safety_.OnFfbStatus(now_s, false, 0, 0);
-      return false;
-    }
-    if (!r.ok()) {
-      ++n_.malformed;
-      return false;
-    }
-    if (!safety_.OnFfbStatus(now_s, true, r.counter, m.faults)) return false;
+    if (!Judge(now_s, f, &m, &SafetyStage::OnFfbStatus)) return false;
     ffb_faults_ = m.faults;
     sensor_.time_s = now_s;
     ++sensor_.sequence;
@@ -84,16 +75,7 @@ bool GatewayCore::OnFrame(double now_s, const CanFrame& f) {
   }
   if (f.id == RackStatus::kSpec.frame_id) {
     RackStatus m;
-    const DecodeResult r = Decode(f.data, f.len, &m);
-    if (r.status == CodecStatus::kBadCrc) {
-      safety_.OnRackStatus(now_s, false, 0, 0);
-      return false;
-    }
-    if (!r.ok()) {
-      ++n_.malformed;
-      return false;
-    }
-    if (!safety_.OnRackStatus(now_s, true, r.counter, m.faults)) return false;
+    if (!Judge(now_s, f, &m, &SafetyStage::OnRackStatus)) return false;
     rack_faults_ = m.faults;
     sensor_.pinion_angle_rad = m.pinion_angle_rad;
     sensor_.pinion_rate_rads = m.pinion_rate_rads;
@@ -102,6 +84,22 @@ bool GatewayCore::OnFrame(double now_s, const CanFrame& f) {
   }
   ++n_.foreign;
   return false;
+}
+
+template <class Status>
+bool GatewayCore::Judge(double now_s, const CanFrame& f, Status* m,
+                        bool (SafetyStage::*on_status)(double, bool, std::uint8_t,
+                                                       std::uint8_t)) {
+  const DecodeResult r = Decode(f.data, f.len, m);
+  if (r.status == CodecStatus::kBadCrc) {
+    (safety_.*on_status)(now_s, false, 0, 0);  // judged: a CRC error, counted by the stage
+    return false;
+  }
+  if (!r.ok()) {
+    ++n_.malformed;
+    return false;
+  }
+  return (safety_.*on_status)(now_s, true, r.counter, m->faults);
 }
 
 double GatewayCore::NextDue_s() const {

@@ -85,6 +85,12 @@ class GatewayCore {
 
  private:
   void Schedule(double* next_s, double period_s, double now_s);
+  // Decodes a status frame into *m and lets the stage judge it (on_status: OnFfbStatus or
+  // OnRackStatus); a bad CRC is judged as one, a wrong length or range counted as malformed.
+  // True if the stage accepted it.
+  template <class Status>
+  bool Judge(double now_s, const CanFrame& f, Status* m,
+             bool (SafetyStage::*on_status)(double, bool, std::uint8_t, std::uint8_t));
 
   GatewayParams p_;
   SafetyStage safety_;
