@@ -147,6 +147,12 @@ void ForEachCandumpState(const std::string& path, LogScan& c, bool collect, OnSt
       iface = r->iface;
     }
     const can::CanFrame& f = r->frame;
+    // A frame with a bad CRC, length or range is counted with the other events.
+    auto decoded = [&](auto* m) {
+      if (can::Decode(f.data, f.len, m).ok()) return true;
+      ++c.other_events;
+      return false;
+    };
     const double t = (r->time_s - *t0) / g_time_scale;
     ++c.bytes;
     if (r->iface != iface || f.error || f.extended || f.fd || f.rtr) {
@@ -155,10 +161,7 @@ void ForEachCandumpState(const std::string& path, LogScan& c, bool collect, OnSt
     }
     if (f.id == can::FfbStatus::kSpec.frame_id) {
       can::FfbStatus m;
-      if (!can::Decode(f.data, f.len, &m).ok()) {
-        ++c.other_events;
-        continue;
-      }
+      if (!decoded(&m)) continue;
       ++c.rig_states;
       rig.time_s = t;
       ++rig.sequence;
@@ -175,18 +178,12 @@ void ForEachCandumpState(const std::string& path, LogScan& c, bool collect, OnSt
       }
     } else if (f.id == can::RackStatus::kSpec.frame_id) {
       can::RackStatus m;
-      if (!can::Decode(f.data, f.len, &m).ok()) {
-        ++c.other_events;
-        continue;
-      }
+      if (!decoded(&m)) continue;
       rig.pinion_angle_rad = m.pinion_angle_rad;
       rig.pinion_rate_rads = m.pinion_rate_rads;
     } else if (f.id == can::VehSpeed::kSpec.frame_id) {
       can::VehSpeed m;
-      if (!can::Decode(f.data, f.len, &m).ok()) {
-        ++c.other_events;
-        continue;
-      }
+      if (!decoded(&m)) continue;
       ++c.vehicle_states;
       vehicle_state_t v{};
       v.time_s = t;
@@ -197,10 +194,7 @@ void ForEachCandumpState(const std::string& path, LogScan& c, bool collect, OnSt
       veh = v;
     } else if (f.id == can::FfbTorqueCmd::kSpec.frame_id) {
       can::FfbTorqueCmd m;
-      if (!can::Decode(f.data, f.len, &m).ok()) {
-        ++c.other_events;
-        continue;
-      }
+      if (!decoded(&m)) continue;
       ++c.commands;
       if (collect && !answered && rig.sequence > 0) {
         c.answers.emplace_back(rig.sequence, m.enable ? m.torque_setpoint_Nm : 0.0);
