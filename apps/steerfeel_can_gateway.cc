@@ -48,6 +48,13 @@ constexpr std::uint32_t kStartupFaults = can::kSafetyCommandTimeout |
                                          can::kSafetyFfbStatusMissing |
                                          can::kSafetyRackStatusMissing;
 
+// The stage's faults that say an actuator's status frames are not coming through.
+constexpr std::uint32_t kActuatorLinkFaults =
+    can::kSafetyFfbStatusMissing | can::kSafetyRackStatusMissing |
+    can::kSafetyFfbCounterFault | can::kSafetyRackCounterFault;
+constexpr std::uint32_t kActuatorReportedFaults =
+    can::kSafetyFfbReportedFault | can::kSafetyRackReportedFault;
+
 // The gateway's safety faults in the plant health word of RIG_STATE (sim/health.h). Until the
 // chain has been healthy once (commands and both statuses), the start-up conditions are
 // link_startup, a status bit: the start of a run is no fault; from then on they are faults.
@@ -57,11 +64,8 @@ std::uint32_t HealthOf(std::uint32_t f, bool started) {
     h |= sim::kHealthLinkStartup;
     f &= ~kStartupFaults;
   }
-  if (f & (can::kSafetyFfbStatusMissing | can::kSafetyRackStatusMissing |
-           can::kSafetyFfbCounterFault | can::kSafetyRackCounterFault))
-    h |= sim::kHealthActuatorLink;
-  if (f & (can::kSafetyFfbReportedFault | can::kSafetyRackReportedFault))
-    h |= sim::kHealthActuatorFault;
+  if (f & kActuatorLinkFaults) h |= sim::kHealthActuatorLink;
+  if (f & kActuatorReportedFaults) h |= sim::kHealthActuatorFault;
   if (f & (can::kSafetyCommandTimeout | can::kSafetyShutdown)) h |= sim::kHealthTorqueTrip;
   if (f & can::kSafetyNonFiniteCommand) h |= sim::kHealthCommandInvalid;
   if (f & can::kSafetyTorqueLimited) h |= sim::kHealthFeelLimited;
@@ -141,13 +145,15 @@ class GatewayNode {
     return true;
   }
 
-  // The frames due now. The candump log gets, for a sent frame, the wall-clock time at which
-  // the gateway made it (read together with its own clock), not the write's: on a loaded
-  // machine the write may come later, and the log then still shows the timing the safety
-  // stage worked with (received frames carry the kernel's receive time).
+  // The frames due now. The candump log gets, for a sent frame, the time at which the gateway
+  // made it, on the gateway's own (monotonic) clock shifted to the epoch once at start, not
+  // the write's: on a loaded machine the write may come later, and a second clock read would
+  // jitter against the first; the log then shows exactly the timing the safety stage worked
+  // with (received frames carry the kernel's receive time).
   void SendDue() {
-    const double now = Clock();
-    const double real = RealtimeSeconds();
+    const double wall = apps::WallSeconds();
+    const double now = wall / scale_;
+    const double real = wall + epoch_offset_s_;
     can::CanFrame out[3];
     const int n = core_.DueFrames(now, out);
     for (int i = 0; i < n; ++i) {
@@ -170,11 +176,8 @@ class GatewayNode {
     s.state = f == 0 || f == can::kSafetyTorqueLimited
                   ? steerfeel::status_t::STATE_OK
                   : (off ? steerfeel::status_t::STATE_FAULT : steerfeel::status_t::STATE_DEGRADED);
-    if (f & (can::kSafetyFfbStatusMissing | can::kSafetyRackStatusMissing |
-             can::kSafetyFfbCounterFault | can::kSafetyRackCounterFault))
-      s.fault_codes |= steerfeel::status_t::FAULT_ACTUATOR_STATUS;
-    if (f & (can::kSafetyFfbReportedFault | can::kSafetyRackReportedFault))
-      s.fault_codes |= steerfeel::status_t::FAULT_ACTUATOR_REPORTED;
+    if (f & kActuatorLinkFaults) s.fault_codes |= steerfeel::status_t::FAULT_ACTUATOR_STATUS;
+    if (f & kActuatorReportedFaults) s.fault_codes |= steerfeel::status_t::FAULT_ACTUATOR_REPORTED;
     if (f & can::kSafetyCommandTimeout) s.fault_codes |= steerfeel::status_t::FAULT_COMMAND_TIMEOUT;
     if (f & can::kSafetyNonFiniteCommand) s.fault_codes |= steerfeel::status_t::FAULT_NON_FINITE;
     if (decode_errors_ > 0) s.fault_codes |= steerfeel::status_t::FAULT_DECODE;
@@ -291,6 +294,8 @@ class GatewayNode {
   can::GatewayCore& core_;
   can::CandumpLogWriter* log_;
   double scale_;
+  // CLOCK_REALTIME - CLOCK_MONOTONIC at start: the sent frames' log times (SendDue).
+  double epoch_offset_s_ = RealtimeSeconds() - apps::WallSeconds();
   lcm_subscription_t* subs_[2] = {nullptr, nullptr};
   std::string buf_;
   double start_s_ = Clock();
